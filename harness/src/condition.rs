@@ -1,0 +1,45 @@
+//! The two flow conditions of the wind-tunnel experiment.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// Undisturbed flow, or flow disturbed by a vertical cylinder upstream of the source.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Condition {
+    /// Mesh-screened, relatively steady flow.
+    Undisturbed,
+    /// A cylinder wake (von Kármán street) upstream of the source.
+    Disturbed,
+}
+
+impl Condition {
+    /// Both conditions, undisturbed first.
+    pub const ALL: [Condition; 2] = [Condition::Undisturbed, Condition::Disturbed];
+
+    /// The lowercase name used in files and on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Condition::Undisturbed => "undisturbed",
+            Condition::Disturbed => "disturbed",
+        }
+    }
+}
+
+impl fmt::Display for Condition {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for Condition {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim() {
+            "undisturbed" => Ok(Condition::Undisturbed),
+            "disturbed" => Ok(Condition::Disturbed),
+            other => Err(format!("unknown condition `{other}` (expected `undisturbed` or `disturbed`)")),
+        }
+    }
+}

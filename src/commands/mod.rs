@@ -1,0 +1,6 @@
+//! One module per subcommand.
+
+/// `mothnav defaults`.
+pub fn defaults() -> anyhow::Result<()> {
+    Ok(())
+}
