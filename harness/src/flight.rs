@@ -1,8 +1,302 @@
 //! One flight: a navigator, its bounded-acceleration body, its sensor and the plume.
+//!
+//! A flight starts at rest at the release point. Each tick `i` (time `tᵢ = i·dt`) the sensor
+//! reads the plume at the current position `pᵢ`, the navigator (in `f32`, as on a
+//! microcontroller) turns the reading into a desired velocity, the [`Follower`] limits the change
+//! of velocity to `a_max·dt`, giving `vᵢ`, and one track row `(tᵢ, pᵢ, vᵢ, phaseᵢ, odorᵢ)` is
+//! recorded. The flight then ends if `pᵢ` is within the capture radius of the source
+//! (`source`), outside the tunnel (`left`) or `tᵢ` has reached the time limit (`timeout`);
+//! otherwise the body moves, `pᵢ₊₁ = pᵢ + vᵢ·dt`.
+//!
+//! The summary follows MothPy (Golov et al. 2021, `bars.py::average_time_relative`): the
+//! *relative time* `T/τ` of a flight that reached the source is its flying time `T` (from the
+//! first tick out of `Wait` to the end) over the time `τ = |p_end − p_release| / speed` a
+//! straight flight at the navigator's speed would take to its final position.
 
+use crate::condition::Condition;
+use crate::rng::{Domain, Rng, stream};
+use crate::scenario::{Scenario, ScenarioError, TunnelConfig, check_range};
+use crate::sensor::Sensor;
+use crate::tracks::Track;
+use mothnav_navigator::{Follower, Navigator, NavigatorConfig, Phase, Preset, Sense, Vec3};
 use serde::{Deserialize, Serialize};
 
-/// Flight settings: release point, capture radius, time limit, strategy (to be filled in).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FlightConfig {}
+/// Flight settings (`[flight]` in a scenario file).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FlightConfig {
+    /// Navigation strategy preset, used unless `navigator` is given.
+    pub strategy: Preset,
+    /// Full navigator parameters replacing the preset's (`[flight.navigator]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub navigator: Option<NavigatorConfig>,
+    /// Bound on the body's acceleration, m/s² (`inf` = MothPy's instant manoeuvres).
+    pub max_acceleration: f64,
+    /// Release point in the source-centred frame, m.
+    pub release: [f64; 3],
+    /// The flight succeeds within this distance of the source, m.
+    pub capture_radius: f64,
+    /// Longest flight, s.
+    pub time_limit: f64,
+    /// How many flights share one plume realisation (1 = each flight has its own plume).
+    pub flights_per_plume: usize,
+    /// Confine the flight to the release height (MothPy's 2D model): the vertical components of
+    /// the sensed wind and of the commanded velocity are zeroed.
+    pub planar: bool,
+}
+
+impl Default for FlightConfig {
+    fn default() -> Self {
+        Self {
+            strategy: Preset::Liberzon,
+            navigator: None,
+            max_acceleration: 4.0,
+            release: [2.0, 0.0, 0.0],
+            capture_radius: 0.05,
+            time_limit: 60.0,
+            flights_per_plume: 10,
+            planar: false,
+        }
+    }
+}
+
+impl FlightConfig {
+    /// The navigator parameters in force: `navigator` if given, else the strategy's preset.
+    pub fn navigator_config(&self) -> NavigatorConfig {
+        self.navigator.clone().unwrap_or_else(|| NavigatorConfig::preset(self.strategy))
+    }
+
+    /// Checks each value (errors name the key, e.g. `flight.capture_radius`), that the release
+    /// point is inside `tunnel`, and the navigator parameters for time step `dt`.
+    pub fn validate(&self, dt: f64, tunnel: &TunnelConfig) -> Result<(), ScenarioError> {
+        if self.max_acceleration != f64::INFINITY {
+            check_range("flight.max_acceleration", self.max_acceleration, 1e-3, 1e4, "m/s²")?;
+        }
+        check_range("flight.capture_radius", self.capture_radius, 1e-4, 1.0, "m")?;
+        check_range("flight.time_limit", self.time_limit, dt, 3600.0, "s")?;
+        check_range("flight.flights_per_plume", self.flights_per_plume as f64, 1.0, 1e6, "")?;
+        for (axis, v) in ["x", "y", "z"].iter().zip(self.release) {
+            check_range(&format!("flight.release.{axis}"), v, -100.0, 100.0, "m")?;
+        }
+        if !tunnel.contains(self.release) {
+            return Err(ScenarioError::Invalid {
+                key: "flight.release".into(),
+                message: format!("release point {:?} m is outside the tunnel", self.release),
+            });
+        }
+        self.navigator_config().validate(dt as f32).map_err(|e| ScenarioError::Invalid {
+            key: format!("flight.navigator.{}", e.parameter),
+            message: e.reason.into(),
+        })
+    }
+}
+
+/// How a flight ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Outcome {
+    /// Reached the capture radius of the source.
+    Source,
+    /// Left the tunnel's working section.
+    Left,
+    /// Reached the time limit.
+    Timeout,
+}
+
+impl Outcome {
+    /// The name used in `flights.csv`: `source`, `left` or `timeout`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Outcome::Source => "source",
+            Outcome::Left => "left",
+            Outcome::Timeout => "timeout",
+        }
+    }
+}
+
+/// A finished flight: its track and summary.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlightRecord {
+    /// Index of the flight in its run (also its random-stream index).
+    pub index: usize,
+    /// Flow condition it flew in.
+    pub condition: Condition,
+    /// One sample per tick; `flight` is the index, `condition` is left unset (see `condition`).
+    pub track: Track,
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Time of the last sample, s.
+    pub duration_s: f64,
+    /// Distance flown, m.
+    pub path_length_m: f64,
+    /// MothPy's relative time `T/τ` (see the module docs); `None` unless the source was reached
+    /// after moving.
+    pub relative_time: Option<f64>,
+}
+
+/// A flight in progress. Drive it with [`Flight::step`] using the plume at [`Flight::position`].
+#[derive(Clone, Debug)]
+pub struct Flight {
+    index: usize,
+    condition: Condition,
+    navigator: Navigator<f32, Rng>,
+    follower: Follower<f32>,
+    sensor: Sensor,
+    tunnel: TunnelConfig,
+    dt: f64,
+    speed: f64,
+    capture_radius: f64,
+    max_ticks: u64,
+    planar: bool,
+    release: [f64; 3],
+    pos: [f64; 3],
+    tick: u64,
+    takeoff: Option<u64>,
+    path_length: f64,
+    track: Track,
+    outcome: Option<Outcome>,
+}
+
+impl Flight {
+    /// Flight `index` of a validated `scenario`, released at rest at `release`. Its navigator
+    /// and sensor draw from streams `(seed, Navigator, index)` and `(seed, Sensor, index)`.
+    pub fn new(
+        scenario: &Scenario,
+        condition: Condition,
+        release: [f64; 3],
+        seed: u64,
+        index: usize,
+    ) -> Result<Self, ScenarioError> {
+        let cfg = &scenario.flight;
+        let nav_cfg = cfg.navigator_config();
+        let dt = scenario.dt;
+        let invalid = |e: mothnav_navigator::ConfigError| ScenarioError::Invalid {
+            key: format!("flight.navigator.{}", e.parameter),
+            message: e.reason.into(),
+        };
+        let navigator = Navigator::new(&nav_cfg, dt as f32, stream(seed, Domain::Navigator, index as u64))
+            .map_err(invalid)?;
+        let follower = Follower::new(cfg.max_acceleration as f32, dt as f32).map_err(|e| ScenarioError::Invalid {
+            key: "flight.max_acceleration".into(),
+            message: e.reason.into(),
+        })?;
+        let sensor = Sensor::new(&scenario.sensor, stream(seed, Domain::Sensor, index as u64));
+        let capacity = ((cfg.time_limit / dt) as usize).min(1 << 16) + 1;
+        Ok(Self {
+            index,
+            condition,
+            navigator,
+            follower,
+            sensor,
+            tunnel: scenario.tunnel.clone(),
+            dt,
+            speed: f64::from(nav_cfg.speed),
+            capture_radius: cfg.capture_radius,
+            max_ticks: (cfg.time_limit / dt).round() as u64,
+            planar: cfg.planar,
+            release,
+            pos: release,
+            tick: 0,
+            takeoff: None,
+            path_length: 0.0,
+            track: Track {
+                flight: index.to_string(),
+                condition: None,
+                t: Vec::with_capacity(capacity),
+                pos: Vec::with_capacity(capacity),
+                vel: Some(Vec::with_capacity(capacity)),
+                phase: Some(Vec::with_capacity(capacity)),
+                odor: Some(Vec::with_capacity(capacity)),
+            },
+            outcome: None,
+        })
+    }
+
+    /// Current position, m: where the plume is to be read for the next [`Flight::step`].
+    pub fn position(&self) -> [f64; 3] {
+        self.pos
+    }
+
+    /// How the flight ended, once it has.
+    pub fn outcome(&self) -> Option<Outcome> {
+        self.outcome
+    }
+
+    /// One tick with the true concentration `c` and wind `wind` at [`Flight::position`].
+    /// Returns the outcome when this tick ends the flight; does nothing once it has ended.
+    pub fn step(&mut self, c: f64, wind: [f64; 3]) -> Option<Outcome> {
+        if self.outcome.is_some() {
+            return self.outcome;
+        }
+        let reading = self.sensor.sense(c, wind);
+        let mut w = reading.wind;
+        if self.planar {
+            w[2] = 0.0;
+        }
+        let sense = Sense { odor: reading.odor, wind: Vec3::new(w[0] as f32, w[1] as f32, w[2] as f32) };
+        let command = self.navigator.step(sense);
+        let mut desired = command.velocity;
+        if self.planar {
+            desired.z = 0.0;
+        }
+        let v = self.follower.step(desired);
+        let vel = [f64::from(v.x), f64::from(v.y), f64::from(v.z)];
+        if command.phase != Phase::Wait && self.takeoff.is_none() {
+            self.takeoff = Some(self.tick);
+        }
+        self.record(vel, command.phase, reading.odor);
+
+        let [x, y, z] = self.pos;
+        self.outcome = if (x * x + y * y + z * z).sqrt() <= self.capture_radius {
+            Some(Outcome::Source)
+        } else if !self.tunnel.contains(self.pos) {
+            Some(Outcome::Left)
+        } else if self.tick >= self.max_ticks {
+            Some(Outcome::Timeout)
+        } else {
+            None
+        };
+        if self.outcome.is_none() {
+            for (p, v) in self.pos.iter_mut().zip(vel) {
+                *p += v * self.dt;
+            }
+            self.path_length += (vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]).sqrt() * self.dt;
+            self.tick += 1;
+        }
+        self.outcome
+    }
+
+    fn record(&mut self, vel: [f64; 3], phase: Phase, odor: bool) {
+        let track = &mut self.track;
+        track.t.push(self.tick as f64 * self.dt);
+        track.pos.push(self.pos);
+        // The three optional columns are always `Some` for a simulated track.
+        if let (Some(vs), Some(ps), Some(os)) = (&mut track.vel, &mut track.phase, &mut track.odor) {
+            vs.push(vel);
+            ps.push(phase);
+            os.push(odor);
+        }
+    }
+
+    /// The record of a flight that has ended (`None` while it is still flying).
+    pub fn finish(self) -> Option<FlightRecord> {
+        let outcome = self.outcome?;
+        let duration_s = self.tick as f64 * self.dt;
+        let relative_time = match (outcome, self.takeoff) {
+            (Outcome::Source, Some(takeoff)) => {
+                let d: f64 = self.pos.iter().zip(self.release).map(|(p, r)| (p - r) * (p - r)).sum::<f64>().sqrt();
+                let tau = d / self.speed;
+                (tau > 0.0).then(|| (self.tick - takeoff) as f64 * self.dt / tau)
+            }
+            _ => None,
+        };
+        Some(FlightRecord {
+            index: self.index,
+            condition: self.condition,
+            track: self.track,
+            outcome,
+            duration_s,
+            path_length_m: self.path_length,
+            relative_time,
+        })
+    }
+}

@@ -7,5 +7,17 @@
 pub mod condition;
 pub mod output;
 pub mod rng;
+pub mod tracks;
 pub mod flight;
 pub mod sensor;
+pub mod runner;
+pub mod segment;
+pub mod fit;
+pub mod stats;
+pub mod eer;
+pub mod plume;
+pub mod puffs;
+pub mod scenario;
+pub mod wake;
+pub mod wind;
+pub mod figures;

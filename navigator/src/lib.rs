@@ -3,11 +3,34 @@
 //! `no_std`, no allocation, no panics. One [`Navigator::step`] per control tick: plain data in
 //! ([`Sense`]), plain data out ([`Command`]), time passed in as ticks of a fixed `dt` chosen and
 //! validated once at construction.
+#![doc = include_str!("../README.md")]
 #![no_std]
 #![forbid(unsafe_code)]
 
+pub mod config;
+pub mod detector;
+#[cfg(feature = "fixed")]
+pub mod fixed;
+pub mod follower;
+pub mod io;
+pub mod navigator;
+pub mod phase;
+pub mod preset;
 pub mod scalar;
 pub mod vec3;
 
+mod frame;
+mod plan;
+mod trig;
+
+pub use config::{CastMode, ConfigError, NavigatorConfig, SurgeMode, WaitMode};
+pub use detector::{Detector, DetectorConfig, DetectorConfigError, EePhase};
+#[cfg(feature = "fixed")]
+pub use fixed::Fix;
+pub use follower::Follower;
+pub use io::{Command, Sense};
+pub use navigator::Navigator;
+pub use phase::Phase;
+pub use preset::{Preset, UnknownPreset};
 pub use scalar::Scalar;
 pub use vec3::Vec3;

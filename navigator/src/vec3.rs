@@ -16,7 +16,11 @@ pub struct Vec3<S> {
 
 impl<S: Scalar> Vec3<S> {
     /// The zero vector.
-    pub const ZERO: Self = Self { x: S::ZERO, y: S::ZERO, z: S::ZERO };
+    pub const ZERO: Self = Self {
+        x: S::ZERO,
+        y: S::ZERO,
+        z: S::ZERO,
+    };
 
     /// Builds a vector from its components.
     #[inline]
@@ -79,7 +83,11 @@ impl<S: Scalar> Vec3<S> {
     #[inline]
     pub fn limit_norm(self, max_norm: S) -> Self {
         let n = self.norm();
-        if n > max_norm && n > S::ZERO { self.scale(max_norm / n) } else { self }
+        if n > max_norm && n > S::ZERO {
+            self.scale(max_norm / n)
+        } else {
+            self
+        }
     }
     /// Converts each component to `f32`.
     #[inline]

@@ -1,0 +1,109 @@
+//! mothnav on a microcontroller: replays the golden sensor trace through navigator + follower +
+//! detector, compares every tick with the host's golden file and reports instructions per tick.
+//!
+//! Targets (runners in `.cargo/config.toml`): Cortex-M4F `thumbv7em-none-eabihf` in `f32`,
+//! Cortex-M0 `thumbv6m-none-eabi` with `--features fixed`, RV32IMC `riscv32imc-unknown-none-elf`
+//! in soft-float `f32`. On success it prints `target=<name> steps=<n> instructions_per_step=<x>`
+//! and exits 0 through semihosting; on a mismatch it prints the tick and exits 1.
+#![no_std]
+#![no_main]
+
+mod golden;
+mod platform;
+
+use golden::{EXPECTED_LEN, HEADER_LEN, Pilot, SENSE_LEN, TRACE_MAGIC, Wire};
+
+#[cfg(feature = "fixed")]
+type S = mothnav_navigator::Fix;
+#[cfg(not(feature = "fixed"))]
+type S = f32;
+
+static TRACE: &[u8] = include_bytes!("../../tests/golden/trace.bin");
+#[cfg(feature = "fixed")]
+static EXPECTED: &[u8] = include_bytes!("../../tests/golden/expected_fix.bin");
+#[cfg(not(feature = "fixed"))]
+static EXPECTED: &[u8] = include_bytes!("../../tests/golden/expected_f32.bin");
+
+/// Why a run failed.
+enum Failure {
+    /// A golden file's header does not match its length or magic.
+    BadFile,
+    /// The outcome of this tick differs from the golden file.
+    Mismatch(u32),
+}
+
+/// Runs the whole trace; returns (ticks, instructions spent inside the ticks).
+fn replay() -> Result<(u32, u64), Failure> {
+    let n = golden::checked_len(TRACE, TRACE_MAGIC, SENSE_LEN).ok_or(Failure::BadFile)?;
+    let m = golden::checked_len(EXPECTED, S::MAGIC, EXPECTED_LEN).ok_or(Failure::BadFile)?;
+    if n != m {
+        return Err(Failure::BadFile);
+    }
+    let mut pilot = Pilot::<S>::golden().ok_or(Failure::BadFile)?;
+    let senses = TRACE.get(HEADER_LEN..).unwrap_or(&[]).chunks_exact(SENSE_LEN);
+    let expected = EXPECTED.get(HEADER_LEN..).unwrap_or(&[]).chunks_exact(EXPECTED_LEN);
+    let mut counter = platform::Counter::start();
+    let mut ticks = 0u32;
+    macro_rules! n10 { () => { cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop(); } }
+    macro_rules! n100 { () => { n10!();n10!();n10!();n10!();n10!();n10!();n10!();n10!();n10!();n10!(); } }
+    for _ in 0..40 { let m = counter.mark(); n100!();n100!();n100!();n100!();n100!();n100!();n100!();n100!();n100!();n100!(); counter.add_since(m); }
+    let mut buf = [0u8;20];
+    platform::write(b"calib 40x1000 nops: "); platform::write(decimal(counter.instructions(), &mut buf)); platform::write(b"\n");
+    let mut counter = platform::Counter::start();
+    for (sense, want) in senses.zip(expected) {
+        let sense = golden::decode_sense::<S>(sense.try_into().map_err(|_| Failure::BadFile)?);
+        let mark = counter.mark();
+        let (command, detected) = pilot.tick(core::hint::black_box(sense));
+        counter.add_since(mark);
+        if golden::encode_outcome(&command, detected)[..] != *want {
+            return Err(Failure::Mismatch(ticks));
+        }
+        ticks += 1;
+    }
+    Ok((ticks, counter.instructions()))
+}
+
+/// Formats `v` in decimal into the tail of `buf`; returns the digits.
+fn decimal(mut v: u64, buf: &mut [u8; 20]) -> &[u8] {
+    let mut i = buf.len();
+    loop {
+        i -= 1;
+        buf[i] = b'0' + (v % 10) as u8;
+        v /= 10;
+        if v == 0 || i == 0 {
+            break;
+        }
+    }
+    buf.get(i..).unwrap_or(&[])
+}
+
+/// Entry point, called by the platform's reset handler.
+fn main() -> ! {
+    let mut buf = [0u8; 20];
+    match replay() {
+        Ok((ticks, instructions)) => {
+            platform::write(b"target=");
+            platform::write(platform::NAME.as_bytes());
+            platform::write(b" steps=");
+            platform::write(decimal(u64::from(ticks), &mut buf));
+            // One decimal: 10·instructions/ticks, rounded.
+            let tenths = (instructions * 10 + u64::from(ticks) / 2) / u64::from(ticks.max(1));
+            platform::write(b" instructions_per_step=");
+            platform::write(decimal(tenths / 10, &mut buf));
+            platform::write(b".");
+            platform::write(decimal(tenths % 10, &mut buf));
+            platform::write(b"\n");
+            platform::exit(true)
+        }
+        Err(Failure::BadFile) => {
+            platform::write(b"error: golden file header or length is wrong\n");
+            platform::exit(false)
+        }
+        Err(Failure::Mismatch(tick)) => {
+            platform::write(b"error: mismatch with the host's golden file at tick ");
+            platform::write(decimal(u64::from(tick), &mut buf));
+            platform::write(b"\n");
+            platform::exit(false)
+        }
+    }
+}

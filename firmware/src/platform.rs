@@ -1,0 +1,158 @@
+//! What differs between the targets: entry point, instruction counter, console and exit.
+//!
+//! Instructions are counted under QEMU's `-icount shift=0`, where every instruction advances
+//! the virtual clock by exactly 1 ns. Cortex-M: SysTick on the core clock (QEMU models the
+//! MPS2 AN386 at 25 MHz and the micro:bit's nRF51 at 16 MHz), so one SysTick count is 40 or
+//! 62.5 instructions; summed over hundreds of ticks the rounding of each reading averages out.
+//! RISC-V: `minstret` counts retired instructions exactly.
+
+/// `target=` name: core and scalar.
+#[cfg(all(target_arch = "arm", not(feature = "fixed")))]
+pub const NAME: &str = env!("MOTHNAV_CORE");
+#[cfg(feature = "fixed")]
+/// `target=` name: core and scalar.
+pub const NAME: &str = concat!(env!("MOTHNAV_CORE"), "-fixed");
+#[cfg(all(not(target_arch = "arm"), not(feature = "fixed")))]
+/// `target=` name: core and scalar.
+pub const NAME: &str = env!("MOTHNAV_CORE");
+
+#[cfg(target_arch = "arm")]
+mod imp {
+    use cortex_m::peripheral::SYST;
+    use cortex_m::peripheral::syst::SystClkSource;
+    use cortex_m_semihosting::{debug, hio};
+
+    /// Core clock as QEMU models it, Hz.
+    #[cfg(not(mothnav_m0))]
+    const CORE_HZ: u64 = 25_000_000;
+    #[cfg(mothnav_m0)]
+    const CORE_HZ: u64 = 16_000_000;
+
+    #[cortex_m_rt::entry]
+    fn reset() -> ! {
+        crate::main()
+    }
+
+    /// Sums SysTick counts over marked intervals.
+    pub struct Counter {
+        counts: u64,
+    }
+
+    impl Counter {
+        /// Starts SysTick free-running from its 24-bit maximum on the core clock.
+        pub fn start() -> Self {
+            match cortex_m::Peripherals::take() {
+                Some(mut p) => {
+                    p.SYST.set_clock_source(SystClkSource::Core);
+                    p.SYST.set_reload(0x00FF_FFFF);
+                    p.SYST.clear_current();
+                    p.SYST.enable_counter();
+                }
+                None => exit(false),
+            }
+            Self { counts: 0 }
+        }
+        /// The counter now.
+        #[inline(always)]
+        pub fn mark(&self) -> u32 {
+            SYST::get_current()
+        }
+        /// Adds the counts since `mark` (SysTick counts down and wraps at 2²⁴).
+        #[inline(always)]
+        pub fn add_since(&mut self, mark: u32) {
+            let now = SYST::get_current();
+            self.counts += u64::from(mark.wrapping_sub(now) & 0x00FF_FFFF);
+        }
+        /// Instructions in the marked intervals (1 instruction = 1 ns of virtual time).
+        pub fn instructions(&self) -> u64 {
+            self.counts * 1_000_000_000 / CORE_HZ
+        }
+    }
+
+    /// Writes to the host's stdout through semihosting.
+    pub fn write(bytes: &[u8]) {
+        if let Ok(mut out) = hio::hstdout() {
+            let _ = out.write_all(bytes);
+        }
+    }
+
+    /// Ends the QEMU run with exit status 0 (`ok`) or 1.
+    pub fn exit(ok: bool) -> ! {
+        debug::exit(if ok { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
+        loop {
+            cortex_m::asm::wfi();
+        }
+    }
+}
+
+#[cfg(target_arch = "riscv32")]
+mod imp {
+    use riscv_semihosting::{debug, hio};
+
+    #[riscv_rt::entry]
+    fn reset() -> ! {
+        crate::main()
+    }
+
+    /// Sums retired instructions over marked intervals.
+    pub struct Counter {
+        instructions: u64,
+        overhead: u64,
+    }
+
+    impl Counter {
+        /// Measures the cost of an empty interval, to subtract it from every interval.
+        pub fn start() -> Self {
+            let mut c = Self { instructions: 0, overhead: 0 };
+            let m = c.mark();
+            c.add_since(m);
+            c.overhead = c.instructions;
+            c.instructions = 0;
+            c
+        }
+        /// The counter now.
+        #[inline(always)]
+        pub fn mark(&self) -> u64 {
+            riscv::register::minstret::read64()
+        }
+        /// Adds the instructions retired since `mark`, less the measuring itself.
+        #[inline(always)]
+        pub fn add_since(&mut self, mark: u64) {
+            let now = riscv::register::minstret::read64();
+            self.instructions += now.wrapping_sub(mark).saturating_sub(self.overhead);
+        }
+        /// Instructions in the marked intervals.
+        pub fn instructions(&self) -> u64 {
+            self.instructions
+        }
+    }
+
+    /// Writes to the host's stdout through semihosting.
+    pub fn write(bytes: &[u8]) {
+        if let Ok(mut out) = hio::hstdout() {
+            let _ = out.write_all(bytes);
+        }
+    }
+
+    /// Ends the QEMU run with exit status 0 (`ok`) or 1.
+    pub fn exit(ok: bool) -> ! {
+        debug::exit(if ok { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
+        loop {
+            riscv::asm::wfi();
+        }
+    }
+}
+
+pub use imp::{Counter, exit, write};
+
+/// A panic cannot happen on the golden trace; if one did, fail the run loudly.
+#[cfg(not(feature = "panic-never"))]
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    write(b"error: panic\n");
+    exit(false)
+}
+
+/// Links `panic-never`: any reachable panic becomes a link error.
+#[cfg(feature = "panic-never")]
+use panic_never as _;

@@ -1,0 +1,553 @@
+//! Exploration rate (EER) against distance from the source (paper §2.4, Figs. 4–5).
+//!
+//! **Definition.** For one flight and a distance `d`, EER(d) is the share of the flight's
+//! labelled samples whose distance to the source `|p|` lies in the annulus `[d − h, d + h]`
+//! (default half-width `h` = 0.06 m, the paper's "0.06 m error radius") that are labelled
+//! *explore*. Samples labelled *wait* (before the first detection) are neither exploration nor
+//! exploitation and are left out. Centres `d` lie on a grid `step, 2·step, …` (default every
+//! 0.05 m up to 3 m), so neighbouring annuli overlap. Per condition, the curve is the mean and
+//! the population standard deviation (ddof = 0, numpy's default) of EER(d) over the flights that
+//! have at least one labelled sample in the annulus; `n_flights` counts them, and centres no
+//! flight reaches are not reported.
+//!
+//! A flight's **mean EER** is the mean of its EER(d) over the centres it reaches (so every
+//! distance the flight covers weighs the same, however long it lingered there). Its **near** and
+//! **far** EER are the same mean restricted to centres below and at-or-above
+//! [`EerConfig::near_m`] (0.6 m, where the paper's two conditions separate).
+//!
+//! **Tests.** Between conditions: two-sided Mann–Whitney U (normal approximation with tie and
+//! continuity corrections, as `scipy.stats.mannwhitneyu(method="asymptotic")`) on the per-flight
+//! mean and near EER. Within a condition, "EER falls as the navigator nears the source":
+//! two-sided Wilcoxon signed-rank test (normal approximation with tie correction, zero
+//! differences dropped, as `scipy.stats.wilcoxon(method="approx")`) on each flight's
+//! far − near EER, and Spearman's ρ between centre distance and the mean curve.
+
+use crate::condition::Condition;
+use serde::Serialize;
+use std::fmt;
+
+/// The one-line definition printed in every EER output.
+pub const DEFINITION: &str = "EER(d) = share of a flight's explore/exploit-labelled samples with |p| in [d-0.06 m, d+0.06 m] \
+labelled explore (wait samples excluded); mean and population std (ddof=0) over the flights with samples there";
+
+/// Where EER is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct EerConfig {
+    /// Half-width of each distance annulus, m.
+    pub half_width_m: f64,
+    /// Spacing of the annulus centres, m (centres at `step, 2·step, …`).
+    pub step_m: f64,
+    /// Largest centre, m.
+    pub max_distance_m: f64,
+    /// Distance below which a sample counts as near the source, m.
+    pub near_m: f64,
+}
+
+impl Default for EerConfig {
+    fn default() -> Self {
+        Self { half_width_m: 0.06, step_m: 0.05, max_distance_m: 3.0, near_m: 0.6 }
+    }
+}
+
+impl EerConfig {
+    /// Checks that the grid is usable; the message names the offending field.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("eer.{name} must be a positive finite number, got {v}")) }
+        };
+        positive("half_width_m", self.half_width_m)?;
+        positive("step_m", self.step_m)?;
+        positive("max_distance_m", self.max_distance_m)?;
+        positive("near_m", self.near_m)?;
+        if self.max_distance_m / self.step_m > 100_000.0 {
+            return Err(format!("eer.step_m = {} gives more than 100000 centres up to {} m", self.step_m, self.max_distance_m));
+        }
+        Ok(())
+    }
+
+    /// Number of annulus centres.
+    pub fn n_centres(&self) -> usize {
+        // The small tolerance keeps e.g. 3.0 / 0.05 from rounding down to 59.
+        (self.max_distance_m / self.step_m + 1e-9).floor() as usize
+    }
+
+    /// Distance of centre `j` (0-based), m.
+    pub fn centre(&self, j: usize) -> f64 {
+        (j + 1) as f64 * self.step_m
+    }
+}
+
+/// One flight's labelled samples, reduced to what EER needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LabelledFlight {
+    /// Flight identifier.
+    pub flight: String,
+    /// Flow condition.
+    pub condition: Condition,
+    /// Per labelled sample: distance to the source (m) and whether it is labelled explore.
+    pub samples: Vec<(f64, bool)>,
+}
+
+impl LabelledFlight {
+    /// Builds a flight from positions and per-sample labels (`Some(true)` explore, `Some(false)`
+    /// exploit, `None` wait/unlabelled, which is skipped).
+    pub fn new(flight: &str, condition: Condition, pos: &[[f64; 3]], explore: impl IntoIterator<Item = Option<bool>>) -> Self {
+        let samples = pos
+            .iter()
+            .zip(explore)
+            .filter_map(|(p, e)| e.map(|e| ((p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt(), e)))
+            .collect();
+        Self { flight: flight.to_string(), condition, samples }
+    }
+}
+
+/// One flight's EER at every centre it reaches.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlightProfile {
+    /// EER per centre (`None` where the flight has no labelled sample in the annulus).
+    pub eer: Vec<Option<f64>>,
+}
+
+impl FlightProfile {
+    /// Computes the profile of `flight` on the grid of `cfg`: each sample adds to every annulus
+    /// containing it, O(samples · annuli per sample).
+    pub fn of(flight: &LabelledFlight, cfg: &EerConfig) -> Self {
+        let n = cfg.n_centres();
+        let mut explore = vec![0u32; n];
+        let mut total = vec![0u32; n];
+        for &(d, is_explore) in &flight.samples {
+            // Centres c_j = (j+1)·step with |d − c_j| ≤ h.
+            let lo = ((d - cfg.half_width_m) / cfg.step_m - 1.0).ceil().max(0.0) as usize;
+            let hi = ((d + cfg.half_width_m) / cfg.step_m - 1.0).floor();
+            if hi < 0.0 {
+                continue;
+            }
+            for j in lo..=(hi as usize).min(n.saturating_sub(1)) {
+                if (d - cfg.centre(j)).abs() <= cfg.half_width_m {
+                    total[j] += 1;
+                    explore[j] += u32::from(is_explore);
+                }
+            }
+        }
+        let eer = explore.iter().zip(&total).map(|(&e, &t)| (t > 0).then(|| f64::from(e) / f64::from(t))).collect();
+        Self { eer }
+    }
+
+    /// Mean EER over the centres `j` with `keep(centre_j)` that the flight reaches.
+    pub fn mean_where(&self, cfg: &EerConfig, keep: impl Fn(f64) -> bool) -> Option<f64> {
+        let values: Vec<f64> = self.eer.iter().enumerate().filter(|&(j, _)| keep(cfg.centre(j))).filter_map(|(_, v)| *v).collect();
+        mean(&values)
+    }
+}
+
+/// One row of `eer.csv`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CurveRow {
+    /// Flow condition.
+    pub condition: Condition,
+    /// Centre of the annulus, m.
+    pub distance_m: f64,
+    /// Mean EER over the flights reaching the annulus.
+    pub eer_mean: f64,
+    /// Population standard deviation of EER over those flights.
+    pub eer_std: f64,
+    /// Number of flights with labelled samples in the annulus.
+    pub n_flights: usize,
+}
+
+/// Per-flight EER summary (one row of `flight_eer.csv`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FlightSummary {
+    /// Flow condition.
+    pub condition: Condition,
+    /// Flight identifier.
+    pub flight: String,
+    /// Mean of the flight's EER(d) over the centres it reaches.
+    pub mean_eer: Option<f64>,
+    /// Mean EER over centres below `near_m`.
+    pub near_eer: Option<f64>,
+    /// Mean EER over centres at or beyond `near_m`.
+    pub far_eer: Option<f64>,
+    /// Number of labelled samples.
+    pub n_samples: usize,
+}
+
+/// A two-sided test result.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TestResult {
+    /// The test statistic (U of the first sample; or T = min(W+, W−)).
+    pub statistic: f64,
+    /// Standard normal deviate used for the p-value.
+    pub z: f64,
+    /// Two-sided p-value.
+    pub p: f64,
+}
+
+/// Everything the EER analysis produces for a set of flights.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EerAnalysis {
+    /// Grid used.
+    pub config: EerConfig,
+    /// Mean ± std curve per condition, conditions in [`Condition::ALL`] order, centres ascending.
+    pub curve: Vec<CurveRow>,
+    /// One summary per input flight, in input order.
+    pub flights: Vec<FlightSummary>,
+    /// Per-condition summaries (only conditions with flights).
+    pub conditions: Vec<ConditionSummary>,
+    /// Mann–Whitney U of per-flight mean EER, undisturbed vs disturbed (both present, ≥ 1 each).
+    pub mean_eer_test: Option<TestResult>,
+    /// Mann–Whitney U of per-flight near EER, undisturbed vs disturbed.
+    pub near_eer_test: Option<TestResult>,
+}
+
+/// Per-condition EER summary.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ConditionSummary {
+    /// Flow condition.
+    pub condition: Condition,
+    /// Flights of this condition with at least one labelled sample on the grid.
+    pub n_flights: usize,
+    /// Mean and population std of the per-flight mean EER.
+    pub mean_eer: (f64, f64),
+    /// Mean per-flight near EER (flights reaching below `near_m`) and their number.
+    pub near_eer: Option<(f64, usize)>,
+    /// Mean per-flight far EER (flights reaching beyond `near_m`) and their number.
+    pub far_eer: Option<(f64, usize)>,
+    /// Spearman ρ between centre distance and the mean curve (positive: EER falls toward the source).
+    pub spearman_rho: Option<f64>,
+    /// Mean of far − near over flights with both, and their number.
+    pub far_minus_near: Option<(f64, usize)>,
+    /// Wilcoxon signed-rank test of far − near.
+    pub far_near_test: Option<TestResult>,
+}
+
+/// Runs the whole EER analysis.
+pub fn analyse(flights: &[LabelledFlight], cfg: &EerConfig) -> EerAnalysis {
+    let profiles: Vec<FlightProfile> = flights.iter().map(|f| FlightProfile::of(f, cfg)).collect();
+    let near = cfg.near_m;
+    let summaries: Vec<FlightSummary> = flights
+        .iter()
+        .zip(&profiles)
+        .map(|(f, p)| FlightSummary {
+            condition: f.condition,
+            flight: f.flight.clone(),
+            mean_eer: p.mean_where(cfg, |_| true),
+            near_eer: p.mean_where(cfg, |c| c < near),
+            far_eer: p.mean_where(cfg, |c| c >= near),
+            n_samples: f.samples.len(),
+        })
+        .collect();
+
+    let mut curve = Vec::new();
+    let mut conditions = Vec::new();
+    for condition in Condition::ALL {
+        let members: Vec<usize> = (0..flights.len()).filter(|&i| flights[i].condition == condition).collect();
+        if members.is_empty() {
+            continue;
+        }
+        let rows_before = curve.len();
+        for j in 0..cfg.n_centres() {
+            let values: Vec<f64> = members.iter().filter_map(|&i| profiles[i].eer[j]).collect();
+            if let Some((m, s)) = mean_std(&values) {
+                curve.push(CurveRow { condition, distance_m: cfg.centre(j), eer_mean: m, eer_std: s, n_flights: values.len() });
+            }
+        }
+        let rows = &curve[rows_before..];
+        let of = |get: fn(&FlightSummary) -> Option<f64>| -> Vec<f64> { members.iter().filter_map(|&i| get(&summaries[i])).collect() };
+        let means = of(|s| s.mean_eer);
+        let nears = of(|s| s.near_eer);
+        let fars = of(|s| s.far_eer);
+        let diffs: Vec<f64> = members.iter().filter_map(|&i| Some(summaries[i].far_eer? - summaries[i].near_eer?)).collect();
+        conditions.push(ConditionSummary {
+            condition,
+            n_flights: means.len(),
+            mean_eer: mean_std(&means).unwrap_or((f64::NAN, f64::NAN)),
+            near_eer: mean(&nears).map(|m| (m, nears.len())),
+            far_eer: mean(&fars).map(|m| (m, fars.len())),
+            spearman_rho: spearman(&rows.iter().map(|r| r.distance_m).collect::<Vec<_>>(), &rows.iter().map(|r| r.eer_mean).collect::<Vec<_>>()),
+            far_minus_near: mean(&diffs).map(|m| (m, diffs.len())),
+            far_near_test: wilcoxon_signed_rank(&diffs),
+        });
+    }
+
+    let by_condition = |c: Condition, get: fn(&FlightSummary) -> Option<f64>| -> Vec<f64> {
+        summaries.iter().filter(|s| s.condition == c).filter_map(get).collect()
+    };
+    let test = |get: fn(&FlightSummary) -> Option<f64>| {
+        mann_whitney_u(&by_condition(Condition::Undisturbed, get), &by_condition(Condition::Disturbed, get))
+    };
+    EerAnalysis {
+        config: *cfg,
+        curve,
+        mean_eer_test: test(|s| s.mean_eer),
+        near_eer_test: test(|s| s.near_eer),
+        flights: summaries,
+        conditions,
+    }
+}
+
+/// Writes `eer.csv`: the definition as a `#` comment line, then
+/// `condition,distance_m,eer_mean,eer_std,n_flights`.
+pub fn write_curve_csv(w: &mut dyn std::io::Write, rows: &[CurveRow]) -> std::io::Result<()> {
+    writeln!(w, "# {DEFINITION}")?;
+    writeln!(w, "condition,distance_m,eer_mean,eer_std,n_flights")?;
+    for r in rows {
+        writeln!(w, "{},{:.3},{:.6},{:.6},{}", r.condition, r.distance_m, r.eer_mean, r.eer_std, r.n_flights)?;
+    }
+    Ok(())
+}
+
+/// Writes `flight_eer.csv`: `condition,flight,mean_eer,near_eer,far_eer,n_samples` (empty where
+/// the flight does not reach the range).
+pub fn write_flights_csv(w: &mut dyn std::io::Write, flights: &[FlightSummary]) -> std::io::Result<()> {
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
+    writeln!(w, "# per-flight mean of EER(d) over the annulus centres the flight reaches; near: centres < near_m, far: >= near_m")?;
+    writeln!(w, "condition,flight,mean_eer,near_eer,far_eer,n_samples")?;
+    for f in flights {
+        writeln!(w, "{},{},{},{},{},{}", f.condition, f.flight, opt(f.mean_eer), opt(f.near_eer), opt(f.far_eer), f.n_samples)?;
+    }
+    Ok(())
+}
+
+impl fmt::Display for TestResult {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "statistic {:.1}, z = {:.2}, p = {}", self.statistic, self.z, format_p(self.p))
+    }
+}
+
+/// A p-value written compactly (`< 1e-16` below double precision's reach).
+pub fn format_p(p: f64) -> String {
+    if p < 1e-16 {
+        "< 1e-16".into()
+    } else if p < 1e-3 {
+        format!("{p:.2e}")
+    } else {
+        format!("{p:.4}")
+    }
+}
+
+/// Arithmetic mean (`None` when empty).
+fn mean(values: &[f64]) -> Option<f64> {
+    (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+}
+
+/// Mean and population standard deviation (`None` when empty).
+fn mean_std(values: &[f64]) -> Option<(f64, f64)> {
+    let m = mean(values)?;
+    let var = values.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / values.len() as f64;
+    Some((m, var.sqrt()))
+}
+
+/// 1-based ranks with ties given their average rank, and Σ(t³ − t) over tie groups.
+fn average_ranks(values: &[f64]) -> (Vec<f64>, f64) {
+    let mut order: Vec<usize> = (0..values.len()).collect();
+    order.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
+    let mut ranks = vec![0.0; values.len()];
+    let mut ties = 0.0;
+    let mut start = 0;
+    while start < order.len() {
+        let mut end = start + 1;
+        while end < order.len() && values[order[end]] == values[order[start]] {
+            end += 1;
+        }
+        let rank = (start + end + 1) as f64 / 2.0;
+        for &i in &order[start..end] {
+            ranks[i] = rank;
+        }
+        let t = (end - start) as f64;
+        ties += t * t * t - t;
+        start = end;
+    }
+    (ranks, ties)
+}
+
+/// Two-sided p-value of a standard normal deviate `z`.
+fn two_sided_p(z: f64) -> f64 {
+    libm::erfc(z.abs() / std::f64::consts::SQRT_2).min(1.0)
+}
+
+/// Two-sided Mann–Whitney U test of `x` against `y` (normal approximation, tie and continuity
+/// corrections); `statistic` is U of `x`. `None` if either sample is empty or all values tie.
+pub fn mann_whitney_u(x: &[f64], y: &[f64]) -> Option<TestResult> {
+    let (n1, n2) = (x.len() as f64, y.len() as f64);
+    if x.is_empty() || y.is_empty() {
+        return None;
+    }
+    let all: Vec<f64> = x.iter().chain(y).copied().collect();
+    let (ranks, ties) = average_ranks(&all);
+    let r1: f64 = ranks[..x.len()].iter().sum();
+    let u1 = r1 - n1 * (n1 + 1.0) / 2.0;
+    let n = n1 + n2;
+    let var = n1 * n2 / 12.0 * ((n + 1.0) - ties / (n * (n - 1.0)));
+    if var <= 0.0 {
+        return None;
+    }
+    let mu = n1 * n2 / 2.0;
+    let u = u1.max(n1 * n2 - u1);
+    let z = (u - mu - 0.5) / var.sqrt();
+    // z ≥ −0.5/σ; a slightly negative z means no evidence at all, p clipped to 1 (as scipy).
+    Some(TestResult { statistic: u1, z, p: libm::erfc(z / std::f64::consts::SQRT_2).min(1.0) })
+}
+
+/// Two-sided Wilcoxon signed-rank test that the differences `d` are centred on zero (normal
+/// approximation, tie correction, zeros dropped); `statistic` is min(W+, W−). `None` when no
+/// difference is non-zero.
+pub fn wilcoxon_signed_rank(d: &[f64]) -> Option<TestResult> {
+    let nonzero: Vec<f64> = d.iter().copied().filter(|&v| v != 0.0).collect();
+    if nonzero.is_empty() {
+        return None;
+    }
+    let n = nonzero.len() as f64;
+    let (ranks, ties) = average_ranks(&nonzero.iter().map(|v| v.abs()).collect::<Vec<_>>());
+    let w_plus: f64 = nonzero.iter().zip(&ranks).filter(|(v, _)| **v > 0.0).map(|(_, r)| r).sum();
+    let w_minus = n * (n + 1.0) / 2.0 - w_plus;
+    let t = w_plus.min(w_minus);
+    let var = n * (n + 1.0) * (2.0 * n + 1.0) / 24.0 - ties / 48.0;
+    if var <= 0.0 {
+        return None;
+    }
+    let z = (t - n * (n + 1.0) / 4.0) / var.sqrt();
+    Some(TestResult { statistic: t, z, p: two_sided_p(z) })
+}
+
+/// Spearman's rank correlation (Pearson's r of average ranks); `None` for fewer than 3 points or
+/// a constant series.
+pub fn spearman(x: &[f64], y: &[f64]) -> Option<f64> {
+    if x.len() != y.len() || x.len() < 3 {
+        return None;
+    }
+    let (rx, _) = average_ranks(x);
+    let (ry, _) = average_ranks(y);
+    let (mx, my) = (mean(&rx)?, mean(&ry)?);
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (a, b) in rx.iter().zip(&ry) {
+        sxy += (a - mx) * (b - my);
+        sxx += (a - mx) * (a - mx);
+        syy += (b - my) * (b - my);
+    }
+    (sxx > 0.0 && syy > 0.0).then(|| sxy / (sxx * syy).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Centres 0.1, 0.2, 0.3 m with ±0.06 m annuli.
+    fn grid() -> EerConfig {
+        EerConfig { half_width_m: 0.06, step_m: 0.1, max_distance_m: 0.3, near_m: 0.25 }
+    }
+
+    fn flight(name: &str, condition: Condition, samples: &[(f64, Option<bool>)]) -> LabelledFlight {
+        // Put the distances on different axes so |p| (not x) is what counts.
+        let pos: Vec<[f64; 3]> = samples.iter().enumerate().map(|(i, &(d, _))| match i % 3 {
+            0 => [d, 0.0, 0.0],
+            1 => [0.6 * d, 0.8 * d, 0.0],
+            _ => [0.0, 0.0, -d],
+        }).collect();
+        LabelledFlight::new(name, condition, &pos, samples.iter().map(|s| s.1))
+    }
+
+    fn hand_made() -> Vec<LabelledFlight> {
+        let (t, f) = (Some(true), Some(false));
+        vec![
+            // Annulus 0.1 m: 0.10 T, 0.12 F, 0.15 T → 2/3; 0.2 m: 0.15 T, 0.21 F → 1/2 (the wait
+            // sample at 0.2 is left out); 0.3 m: 0.30 T, 0.35 T → 1.
+            flight("a", Condition::Undisturbed, &[(0.10, t), (0.12, f), (0.15, t), (0.2, None), (0.21, f), (0.30, t), (0.35, t)]),
+            // Only annulus 0.2 m: 1/3.
+            flight("b", Condition::Undisturbed, &[(0.19, f), (0.20, f), (0.22, t)]),
+            // Annulus 0.3 m: 0.27 F, 0.33 F → 0; beyond the grid 0.5 T is ignored.
+            flight("c", Condition::Disturbed, &[(0.27, f), (0.33, f), (0.5, t)]),
+        ]
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() < 1e-12
+    }
+
+    #[test]
+    fn profile_of_hand_made_labels_matches_hand_counts() {
+        let fl = hand_made();
+        let p = FlightProfile::of(&fl[0], &grid());
+        let want = [2.0 / 3.0, 0.5, 1.0];
+        for (got, want) in p.eer.iter().zip(want) {
+            assert!(close(got.unwrap(), want), "{:?}", p.eer);
+        }
+        assert_eq!(FlightProfile::of(&fl[1], &grid()).eer, vec![None, Some(1.0 / 3.0), None]);
+        assert_eq!(fl[0].samples.len(), 6, "the wait sample is dropped");
+    }
+
+    #[test]
+    fn curve_is_mean_and_population_std_over_flights_reaching_each_annulus() {
+        let a = analyse(&hand_made(), &grid());
+        let u: Vec<&CurveRow> = a.curve.iter().filter(|r| r.condition == Condition::Undisturbed).collect();
+        assert_eq!(u.len(), 3);
+        assert!(close(u[0].eer_mean, 2.0 / 3.0) && u[0].eer_std == 0.0 && u[0].n_flights == 1);
+        // Flights a (1/2) and b (1/3): mean 5/12, population std 1/12.
+        assert!(close(u[1].eer_mean, 5.0 / 12.0) && close(u[1].eer_std, 1.0 / 12.0) && u[1].n_flights == 2);
+        assert!(close(u[1].distance_m, 0.2));
+        let d: Vec<&CurveRow> = a.curve.iter().filter(|r| r.condition == Condition::Disturbed).collect();
+        assert_eq!(d.len(), 1, "centres no disturbed flight reaches are not reported");
+        assert!(close(d[0].distance_m, 0.3) && d[0].eer_mean == 0.0 && d[0].n_flights == 1);
+    }
+
+    #[test]
+    fn per_flight_means_weigh_each_reached_centre_equally() {
+        let a = analyse(&hand_made(), &grid());
+        let s = &a.flights[0];
+        assert!(close(s.mean_eer.unwrap(), (2.0 / 3.0 + 0.5 + 1.0) / 3.0));
+        // near_m = 0.25: centres 0.1 and 0.2 are near, 0.3 is far.
+        assert!(close(s.near_eer.unwrap(), (2.0 / 3.0 + 0.5) / 2.0));
+        assert!(close(s.far_eer.unwrap(), 1.0));
+        assert_eq!(a.flights[1].far_eer, None);
+        let u = &a.conditions[0];
+        assert_eq!(u.n_flights, 2);
+        assert!(close(u.mean_eer.0, ((2.0 / 3.0 + 0.5 + 1.0) / 3.0 + 1.0 / 3.0) / 2.0));
+        let (diff, n) = u.far_minus_near.unwrap();
+        assert!(close(diff, 1.0 - 7.0 / 12.0) && n == 1);
+    }
+
+    #[test]
+    fn grid_counts_centres_without_rounding_loss_and_validation_names_the_field() {
+        assert_eq!(EerConfig::default().n_centres(), 60);
+        assert_eq!(grid().n_centres(), 3);
+        let bad = EerConfig { step_m: 0.0, ..EerConfig::default() };
+        assert!(bad.validate().unwrap_err().contains("eer.step_m"));
+        assert!(EerConfig::default().validate().is_ok());
+    }
+
+    // Expected values from scripts/eer_oracle.py (scipy 1.17).
+    #[test]
+    fn mann_whitney_matches_scipy_asymptotic() {
+        let x = [0.31, 0.42, 0.42, 0.18, 0.55, 0.61, 0.29];
+        let y = [0.48, 0.52, 0.42, 0.66, 0.71, 0.39, 0.58, 0.60];
+        let r = mann_whitney_u(&x, &y).unwrap();
+        assert_eq!(r.statistic, 13.0);
+        assert!((r.p - 0.09216731804467376).abs() < 1e-12, "{}", r.p);
+        // The test is symmetric in its p-value.
+        assert!((mann_whitney_u(&y, &x).unwrap().p - r.p).abs() < 1e-15);
+        assert!(mann_whitney_u(&x, &[]).is_none());
+    }
+
+    #[test]
+    fn wilcoxon_and_spearman_match_scipy() {
+        let d = [0.12, -0.05, 0.3, 0.3, 0.0, 0.08, -0.02, 0.21, 0.15, 0.3];
+        let w = wilcoxon_signed_rank(&d).unwrap();
+        assert_eq!(w.statistic, 3.0);
+        assert!((w.p - 0.020432513908788127).abs() < 1e-12, "{}", w.p);
+        assert!(wilcoxon_signed_rank(&[0.0, 0.0]).is_none());
+        let rho = spearman(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0], &[0.3, 0.2, 0.5, 0.5, 0.9, 0.8]).unwrap();
+        assert!((rho - 0.8696565534786727).abs() < 1e-12);
+    }
+
+    #[test]
+    fn csv_has_the_documented_header_and_definition() {
+        let a = analyse(&hand_made(), &grid());
+        let mut out = Vec::new();
+        write_curve_csv(&mut out, &a.curve).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let mut lines = text.lines();
+        assert!(lines.next().unwrap().starts_with("# EER(d) = share"));
+        assert_eq!(lines.next().unwrap(), "condition,distance_m,eer_mean,eer_std,n_flights");
+        assert_eq!(lines.nth(1).unwrap(), "undisturbed,0.200,0.416667,0.083333,2");
+    }
+}

@@ -1,0 +1,165 @@
+//! The study's figures, each rendered to both SVG and PNG with plotters.
+//!
+//! Every figure is a value implementing [`Figure`]: it draws itself on any plotters backend, and
+//! [`render`] runs it on the SVG and the bitmap backends. Text is drawn with the DejaVu Sans font
+//! shipped in `harness/assets/` (through plotters' pure-Rust `ab_glyph` feature), so PNGs need no
+//! system fonts; PNG bytes are encoded with the `image` crate.
+
+pub mod competition;
+pub mod eer_curve;
+pub mod eer_hist;
+pub mod kde;
+pub mod phase_track;
+pub mod plume_slice;
+
+pub use competition::CompetitionChart;
+pub use eer_curve::EerCurve;
+pub use eer_hist::EerHistogram;
+pub use phase_track::PhaseTrack;
+pub use plume_slice::PlumeSlice;
+
+use crate::condition::Condition;
+use crate::output::Staged;
+use mothnav_navigator::Phase;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::sync::Once;
+
+/// The font family every figure uses; registered from the shipped TTF on first render.
+pub const FONT: &str = "sans-serif";
+
+static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
+/// Result of drawing on backend `DB`.
+pub type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+/// A figure that can draw itself on any plotters backend.
+pub trait Figure {
+    /// File stem, e.g. `eer_vs_distance`.
+    fn name(&self) -> &str;
+    /// Size in pixels (width, height).
+    fn size(&self) -> (u32, u32) {
+        (1000, 650)
+    }
+    /// Draws the figure on `root` (already filled white).
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB>;
+}
+
+/// A figure rendered to both formats.
+#[derive(Clone, Debug)]
+pub struct Rendered {
+    /// File stem.
+    pub name: String,
+    /// SVG document.
+    pub svg: String,
+    /// PNG file bytes.
+    pub png: Vec<u8>,
+}
+
+impl Rendered {
+    /// Stages `DIR/<subdir>/<name>.svg` and `.png`.
+    pub fn stage(&self, staged: &mut Staged, subdir: &str) -> std::io::Result<()> {
+        staged.write_bytes(&format!("{subdir}/{}.svg", self.name), self.svg.as_bytes())?;
+        staged.write_bytes(&format!("{subdir}/{}.png", self.name), &self.png)
+    }
+}
+
+/// A figure that could not be drawn or encoded.
+#[derive(Debug, thiserror::Error)]
+#[error("figure `{name}`: {message}")]
+pub struct FigureError {
+    /// Which figure.
+    pub name: String,
+    /// What went wrong.
+    pub message: String,
+}
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The shipped font is a valid TTF, checked by a test; a failure here would only lose text.
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES);
+    });
+}
+
+/// Renders `figure` as SVG and PNG.
+pub fn render(figure: &impl Figure) -> Result<Rendered, FigureError> {
+    register_font();
+    let name = figure.name().to_string();
+    let fail = |what: &str, e: &dyn std::fmt::Display| FigureError { name: name.clone(), message: format!("{what}: {e}") };
+    let (w, h) = figure.size();
+
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail("svg", &e))?;
+        figure.draw(&root).map_err(|e| fail("svg", &e))?;
+        root.present().map_err(|e| fail("svg", &e))?;
+    }
+
+    let mut rgb = vec![0u8; w as usize * h as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail("png", &e))?;
+        figure.draw(&root).map_err(|e| fail("png", &e))?;
+        root.present().map_err(|e| fail("png", &e))?;
+    }
+    let mut png = Vec::new();
+    image::ImageEncoder::write_image(image::codecs::png::PngEncoder::new(&mut png), &rgb, w, h, image::ColorType::Rgb8)
+        .map_err(|e| fail("png encoding", &e))?;
+    Ok(Rendered { name, svg, png })
+}
+
+/// Colour of a flow condition: undisturbed blue, disturbed brown (as the paper's Fig. 5).
+pub fn condition_colour(condition: Condition) -> RGBColor {
+    match condition {
+        Condition::Undisturbed => RGBColor(31, 119, 180),
+        Condition::Disturbed => RGBColor(166, 86, 40),
+    }
+}
+
+/// Colour of a phase: explore red, exploit blue, wait grey (as the paper's Fig. 3).
+pub fn phase_colour(phase: Phase) -> RGBColor {
+    match phase {
+        Phase::Explore => RGBColor(214, 39, 40),
+        Phase::Exploit => RGBColor(31, 119, 180),
+        Phase::Wait => RGBColor(150, 150, 150),
+    }
+}
+
+/// Text style of a given pixel size in the figure font.
+pub(crate) fn text(size: u32) -> TextStyle<'static> {
+    (FONT, size).into_font().into()
+}
+
+/// `[lo, hi]` widened by `pad` of its span on each side (and made non-empty).
+pub(crate) fn padded(lo: f64, hi: f64, pad: f64) -> std::ops::Range<f64> {
+    let span = (hi - lo).max(1e-9);
+    (lo - pad * span)..(hi + pad * span)
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// Checks that a rendered figure is a decodable PNG of the stated size and a parseable SVG
+    /// document with an `<svg>` root and drawn content.
+    pub(crate) fn assert_valid(r: &Rendered, size: (u32, u32)) {
+        assert!(r.png.starts_with(b"\x89PNG\r\n\x1a\n"), "{}: no PNG signature", r.name);
+        let img = image::load_from_memory_with_format(&r.png, image::ImageFormat::Png).expect("PNG decodes");
+        assert_eq!((img.width(), img.height()), size);
+        let rgb = img.to_rgb8();
+        let non_white = rgb.pixels().filter(|p| p.0 != [255, 255, 255]).count();
+        assert!(non_white > 1000, "{}: PNG nearly blank ({non_white} drawn pixels)", r.name);
+        let doc = roxmltree::Document::parse(&r.svg).expect("SVG is well-formed XML");
+        assert_eq!(doc.root_element().tag_name().name(), "svg");
+        let drawn = doc.descendants().filter(|n| matches!(n.tag_name().name(), "polyline" | "rect" | "circle" | "polygon" | "path")).count();
+        assert!(drawn > 5, "{}: SVG has only {drawn} shapes", r.name);
+        assert!(doc.descendants().any(|n| n.tag_name().name() == "text"), "{}: SVG has no text", r.name);
+    }
+
+    #[test]
+    fn the_shipped_font_parses() {
+        assert!(plotters::style::register_font("test-font", FontStyle::Normal, FONT_BYTES).is_ok());
+    }
+}

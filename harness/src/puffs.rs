@@ -1,0 +1,370 @@
+//! Odour puffs: Poisson release, advection, centre-relative dispersion, growth and the Gaussian
+//! concentration field, with a spatial index for fast many-agent queries.
+//!
+//! After Farrell et al. (2002) and pompy's `PlumeModel`: puffs leave the source (the origin) as a
+//! Poisson process; each step every puff moves with the local wind plus a centre-relative random
+//! walk, and its squared radius grows linearly, `r² = r₀² + g·age`; a puff carries mass `M` spread
+//! as an isotropic Gaussian of variance `r²`,
+//! `c(p) = M / (2π r²)^{3/2} · exp(−|p − x|² / (2 r²))`, which integrates to `M`.
+//!
+//! Departure from pompy: the random walk's step has standard deviation `√(2·K·dt)` per axis, so
+//! the centre-relative spread grows as `⟨Δy²⟩ = 2·K·t` with the configured diffusivity `K`
+//! whatever the time step (pompy scales white noise by `dt`, which makes its spread depend on the
+//! step). Puffs leaving the tunnel are dropped.
+
+use crate::rng::Rng;
+use crate::scenario::{ScenarioError, TunnelConfig, check_range};
+use rand::Rng as _;
+use rand_distr::{Distribution, Poisson, StandardNormal};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// A puff contributes only within this many of its radii (`e^{−12.5} ≈ 4·10⁻⁶` of its peak).
+pub const CUTOFF_RADII: f64 = 5.0;
+
+/// Upper bound on the cells of the spatial index (keeps its rebuild cheap with tiny puffs).
+const MAX_CELLS: f64 = 4096.0;
+
+/// Odour source and puff settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PuffConfig {
+    /// Mean puff release rate, puffs/s.
+    pub release_rate: f64,
+    /// Pulsing frequency of the source, Hz (0: steady).
+    pub pulse_frequency: f64,
+    /// Fraction of each pulse period the source is on (the rate while on is
+    /// `release_rate / pulse_duty`, keeping the mean).
+    pub pulse_duty: f64,
+    /// Centre-relative (mid-scale) diffusivity of the puff random walk, m²/s.
+    pub diffusivity: f64,
+    /// Squared radius of a new puff, m².
+    pub initial_radius_sq: f64,
+    /// Growth rate of the squared radius, m²/s.
+    pub growth_rate: f64,
+    /// Odour mass of a puff (arbitrary units; concentrations are mass/m³).
+    pub mass: f64,
+    /// Most puffs alive at once (release pauses at the limit).
+    pub max_puffs: usize,
+    /// Time simulated before t = 0 so the plume fills the tunnel, s.
+    pub warmup: f64,
+}
+
+impl Default for PuffConfig {
+    fn default() -> Self {
+        Self {
+            release_rate: 20.0,
+            pulse_frequency: 0.0,
+            pulse_duty: 0.5,
+            diffusivity: 3e-4,
+            initial_radius_sq: 1e-4,
+            growth_rate: 1e-4,
+            mass: 1.0,
+            max_puffs: 5000,
+            warmup: 15.0,
+        }
+    }
+}
+
+impl PuffConfig {
+    /// Checks each parameter's range.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        check_range(
+            "puffs.release_rate",
+            self.release_rate,
+            0.0,
+            10_000.0,
+            "1/s",
+        )?;
+        check_range(
+            "puffs.pulse_frequency",
+            self.pulse_frequency,
+            0.0,
+            100.0,
+            "Hz",
+        )?;
+        check_range("puffs.pulse_duty", self.pulse_duty, 0.01, 1.0, "")?;
+        check_range("puffs.diffusivity", self.diffusivity, 0.0, 1.0, "m²/s")?;
+        check_range(
+            "puffs.initial_radius_sq",
+            self.initial_radius_sq,
+            1e-10,
+            1.0,
+            "m²",
+        )?;
+        check_range("puffs.growth_rate", self.growth_rate, 0.0, 1.0, "m²/s")?;
+        check_range("puffs.mass", self.mass, 1e-12, 1e12, "")?;
+        check_range("puffs.max_puffs", self.max_puffs as f64, 1.0, 1e6, "puffs")?;
+        check_range("puffs.warmup", self.warmup, 0.0, 600.0, "s")?;
+        Ok(())
+    }
+}
+
+/// Concentration at squared distance `d2` from the centre of a puff of mass `mass` and squared
+/// radius `r2`: `M / (2π r²)^{3/2} · e^{−d²/(2r²)}`.
+pub fn puff_concentration(mass: f64, r2: f64, d2: f64) -> f64 {
+    mass / (2.0 * PI * r2).powf(1.5) * (-d2 / (2.0 * r2)).exp()
+}
+
+/// The puffs of one plume realisation, stored as columns.
+#[derive(Clone, Debug)]
+pub struct Puffs {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+    r2: Vec<f64>,
+    dt: f64,
+    initial_r2: f64,
+    growth: f64,
+    /// Random-walk step std per axis, `√(2·K·dt)`.
+    step_std: f64,
+    /// Puffs per step while the source is on; `None` when it never releases.
+    release: Option<Poisson<f64>>,
+    pulse_frequency: f64,
+    pulse_duty: f64,
+    max_puffs: usize,
+    rng: Rng,
+}
+
+impl Puffs {
+    /// No puffs yet, for a validated `cfg` and time step `dt`.
+    pub fn new(cfg: &PuffConfig, dt: f64, rng: Rng) -> Self {
+        let on_rate = if cfg.pulse_frequency > 0.0 {
+            cfg.release_rate / cfg.pulse_duty
+        } else {
+            cfg.release_rate
+        };
+        Self {
+            x: Vec::new(),
+            y: Vec::new(),
+            z: Vec::new(),
+            r2: Vec::new(),
+            dt,
+            initial_r2: cfg.initial_radius_sq,
+            growth: cfg.growth_rate,
+            step_std: (2.0 * cfg.diffusivity * dt).sqrt(),
+            release: Poisson::new(on_rate * dt).ok(),
+            pulse_frequency: cfg.pulse_frequency,
+            pulse_duty: cfg.pulse_duty,
+            max_puffs: cfg.max_puffs,
+            rng,
+        }
+    }
+
+    /// Number of puffs alive.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Whether no puff is alive.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Centre of puff `i`, m.
+    pub fn position(&self, i: usize) -> [f64; 3] {
+        [self.x[i], self.y[i], self.z[i]]
+    }
+
+    /// Squared radius of puff `i`, m².
+    pub fn radius_sq(&self, i: usize) -> f64 {
+        self.r2[i]
+    }
+
+    /// Whether the source releases at time `t` (always, unless pulsing and in the off phase).
+    fn source_on(&self, t: f64) -> bool {
+        self.pulse_frequency <= 0.0 || (t * self.pulse_frequency).rem_euclid(1.0) < self.pulse_duty
+    }
+
+    /// Releases new puffs at the source, then moves every puff over one step from time `t` with
+    /// the local `wind`, disperses and grows it, and drops those that left `tunnel`.
+    pub fn step(&mut self, t: f64, tunnel: &TunnelConfig, wind: impl Fn([f64; 3]) -> [f64; 3]) {
+        let on = self.source_on(t);
+        if let Some(release) = self.release.as_ref().filter(|_| on) {
+            let count = release.sample(&mut self.rng) as usize;
+            let count = count.min(self.max_puffs.saturating_sub(self.len()));
+            for _ in 0..count {
+                self.x.push(0.0);
+                self.y.push(0.0);
+                self.z.push(0.0);
+                self.r2.push(self.initial_r2);
+            }
+        }
+        let (dt, std, growth) = (self.dt, self.step_std, self.growth * self.dt);
+        let mut kept = 0;
+        for i in 0..self.len() {
+            let w = wind([self.x[i], self.y[i], self.z[i]]);
+            let xi: [f64; 3] = std::array::from_fn(|_| self.rng.sample(StandardNormal));
+            let p = [
+                self.x[i] + w[0] * dt + std * xi[0],
+                self.y[i] + w[1] * dt + std * xi[1],
+                self.z[i] + w[2] * dt + std * xi[2],
+            ];
+            if tunnel.contains(p) {
+                self.x[kept] = p[0];
+                self.y[kept] = p[1];
+                self.z[kept] = p[2];
+                self.r2[kept] = self.r2[i] + growth;
+                kept += 1;
+            }
+        }
+        self.x.truncate(kept);
+        self.y.truncate(kept);
+        self.z.truncate(kept);
+        self.r2.truncate(kept);
+    }
+}
+
+/// A uniform grid over the tunnel with the puffs sorted by cell, so a concentration query visits
+/// only the puffs within [`CUTOFF_RADII`] radii of the point (at most 3 × 3 × 3 cells) instead of
+/// every puff. Rebuilt after every step in `O(puffs + cells)` by a counting sort.
+#[derive(Clone, Debug)]
+pub struct PuffIndex {
+    origin: [f64; 3],
+    extent: [f64; 3],
+    min_cell: f64,
+    inv_cell: f64,
+    dims: [usize; 3],
+    /// Query reach: the cut-off distance of the largest puff, m.
+    reach: f64,
+    /// Index of the first puff of each cell in the sorted columns (one past the end last).
+    start: Vec<u32>,
+    /// Cell of each puff, in the puffs' own order (scratch).
+    cell_of: Vec<u32>,
+    /// Sorted columns: centre, peak concentration, `−1/(2r²)`, squared cut-off distance.
+    px: Vec<f64>,
+    py: Vec<f64>,
+    pz: Vec<f64>,
+    peak: Vec<f64>,
+    neg_inv_2r2: Vec<f64>,
+    cut_sq: Vec<f64>,
+}
+
+impl PuffIndex {
+    /// An empty index over `tunnel`.
+    pub fn new(tunnel: &TunnelConfig) -> Self {
+        let (lo, hi) = (tunnel.min(), tunnel.max());
+        let extent = std::array::from_fn(|a| hi[a] - lo[a]);
+        let volume: f64 = extent.iter().product();
+        Self {
+            origin: lo,
+            extent,
+            min_cell: (volume / MAX_CELLS).cbrt(),
+            inv_cell: 1.0,
+            dims: [1; 3],
+            reach: 0.0,
+            start: vec![0, 0],
+            cell_of: Vec::new(),
+            px: Vec::new(),
+            py: Vec::new(),
+            pz: Vec::new(),
+            peak: Vec::new(),
+            neg_inv_2r2: Vec::new(),
+            cut_sq: Vec::new(),
+        }
+    }
+
+    /// Re-sorts the current `puffs` (each of mass `mass`) into the grid.
+    pub fn rebuild(&mut self, puffs: &Puffs, mass: f64) {
+        let n = puffs.len();
+        let max_r2 = puffs.r2.iter().copied().fold(0.0, f64::max);
+        self.reach = CUTOFF_RADII * max_r2.sqrt();
+        let cell = self.reach.max(self.min_cell);
+        self.inv_cell = 1.0 / cell;
+        self.dims = self
+            .extent
+            .map(|e| ((e * self.inv_cell).ceil() as usize).max(1));
+        let cells = self.dims.iter().product::<usize>();
+        self.start.clear();
+        self.start.resize(cells + 1, 0);
+        self.cell_of.clear();
+        for i in 0..n {
+            let c = self.cell_index(puffs.position(i));
+            self.cell_of.push(c as u32);
+            self.start[c + 1] += 1;
+        }
+        for c in 0..cells {
+            self.start[c + 1] += self.start[c];
+        }
+        for col in [
+            &mut self.px,
+            &mut self.py,
+            &mut self.pz,
+            &mut self.peak,
+            &mut self.neg_inv_2r2,
+        ] {
+            col.resize(n, 0.0);
+        }
+        self.cut_sq.resize(n, 0.0);
+        // Place puffs cell by cell; `start[c]` walks forward and ends at the next cell's start,
+        // so shift it back afterwards.
+        for i in 0..n {
+            let c = self.cell_of[i] as usize;
+            let slot = self.start[c] as usize;
+            self.start[c] += 1;
+            let r2 = puffs.r2[i];
+            self.px[slot] = puffs.x[i];
+            self.py[slot] = puffs.y[i];
+            self.pz[slot] = puffs.z[i];
+            self.peak[slot] = puff_concentration(mass, r2, 0.0);
+            self.neg_inv_2r2[slot] = -0.5 / r2;
+            self.cut_sq[slot] = CUTOFF_RADII * CUTOFF_RADII * r2;
+        }
+        for c in (1..=cells).rev() {
+            self.start[c] = self.start[c - 1];
+        }
+        self.start[0] = 0;
+    }
+
+    /// The cell holding `p` (clamped into the grid).
+    fn cell_index(&self, p: [f64; 3]) -> usize {
+        let mut index = 0;
+        for a in (0..3).rev() {
+            let i =
+                (((p[a] - self.origin[a]) * self.inv_cell).max(0.0) as usize).min(self.dims[a] - 1);
+            index = index * self.dims[a] + i;
+        }
+        index
+    }
+
+    /// Cell range along axis `a` that the reach around `p` overlaps, or `None` if outside.
+    fn span(&self, p: [f64; 3], a: usize) -> Option<(usize, usize)> {
+        let lo = ((p[a] - self.reach - self.origin[a]) * self.inv_cell).floor();
+        let hi = ((p[a] + self.reach - self.origin[a]) * self.inv_cell).floor();
+        let top = (self.dims[a] - 1) as f64;
+        // Written so that a NaN coordinate yields `None`.
+        if hi >= 0.0 && lo <= top {
+            Some((lo.max(0.0) as usize, hi.min(top) as usize))
+        } else {
+            None
+        }
+    }
+
+    /// Concentration at `p`: the sum over puffs within their cut-off distance of `p`.
+    pub fn concentration(&self, p: [f64; 3]) -> f64 {
+        let (Some((i0, i1)), Some((j0, j1)), Some((k0, k1))) =
+            (self.span(p, 0), self.span(p, 1), self.span(p, 2))
+        else {
+            return 0.0;
+        };
+        let [nx, ny, _] = self.dims;
+        let mut sum = 0.0;
+        for k in k0..=k1 {
+            for j in j0..=j1 {
+                let row = (k * ny + j) * nx;
+                let (from, to) = (
+                    self.start[row + i0] as usize,
+                    self.start[row + i1 + 1] as usize,
+                );
+                for s in from..to {
+                    let (dx, dy, dz) = (p[0] - self.px[s], p[1] - self.py[s], p[2] - self.pz[s]);
+                    let d2 = dx * dx + dy * dy + dz * dz;
+                    if d2 < self.cut_sq[s] {
+                        sum += self.peak[s] * (d2 * self.neg_inv_2r2[s]).exp();
+                    }
+                }
+            }
+        }
+        sum
+    }
+}

@@ -1,0 +1,331 @@
+//! Exploration–exploitation segmentation of a track (the paper's §2.3, DESIGN §6).
+//!
+//! A track is cut into `k` consecutive segments whose labels alternate between exploration and
+//! exploitation. Each segment gets the score `o` of [`features::Dispersion::score`] (the spread
+//! of its stencil velocities); a segmentation is worth `Σ_explore o − Σ_exploit o`, so
+//! exploration is the *high*-dispersion label (the paper prints the opposite sign, which would
+//! call casting "exploitation"). Both possible first labels are tried. Segments have a minimum
+//! length in seconds, without which the optimum degenerates into two-sample segments.
+//!
+//! * [`exact`]: a dynamic program, the optimum for every `k ≤ z` in one pass.
+//! * [`genetic`]: the paper's genetic algorithm, one run per `k = 2..=z`.
+//! * [`select`]: picks `k` from the per-`k` optima (the paper's elbow, or a per-segment penalty).
+//! * [`accuracy`]: agreement with a ground-truth phase sequence.
+
+pub mod accuracy;
+pub mod exact;
+pub mod features;
+pub mod genetic;
+pub mod select;
+pub mod synthetic;
+
+use features::{Dispersion, stencil_velocity};
+use genetic::GaParams;
+use select::Rule;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// Segmentation settings.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SegmentConfig {
+    /// Shortest segment, s. A track shorter than this is one segment.
+    pub min_segment_s: f64,
+    /// Largest number of segments `z` considered.
+    pub max_segments: usize,
+    /// The genetic algorithm's parameters.
+    pub ga: GaParams,
+    /// Change-point matching tolerance, s.
+    pub tolerance_s: f64,
+}
+
+impl Default for SegmentConfig {
+    fn default() -> Self {
+        Self { min_segment_s: 0.5, max_segments: 20, ga: GaParams::default(), tolerance_s: 0.5 }
+    }
+}
+
+impl SegmentConfig {
+    /// The minimum segment length in samples for sampling interval `dt` (at least 1).
+    pub fn min_len(&self, dt: f64) -> usize {
+        ((self.min_segment_s / dt).round() as usize).max(1)
+    }
+}
+
+/// Which solver finds the best segmentation for each `k`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Solver {
+    /// The exact dynamic program ([`exact`]).
+    Exact,
+    /// The paper's genetic algorithm ([`genetic`]).
+    Ga,
+}
+
+impl Solver {
+    /// The name used on the command line and in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Solver::Exact => "exact",
+            Solver::Ga => "ga",
+        }
+    }
+}
+
+impl FromStr for Solver {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "exact" => Ok(Solver::Exact),
+            "ga" => Ok(Solver::Ga),
+            _ => Err(format!("unknown solver `{s}`: expected `exact` or `ga`")),
+        }
+    }
+}
+
+impl fmt::Display for Solver {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// Why a track cannot be segmented.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SegmentError {
+    /// Fewer samples than the velocity stencil needs.
+    #[error("a track needs at least {min} samples for the velocity stencil, got {0}", min = features::MIN_SAMPLES)]
+    TooShort(usize),
+    /// The sampling interval is not a positive finite number.
+    #[error("the sampling interval must be a positive finite number of seconds, got {0}")]
+    BadDt(f64),
+    /// A position is not finite.
+    #[error("position of sample {0} is not finite")]
+    NonFinite(usize),
+}
+
+/// The best segmentation for every `k`, before a rule picks one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Candidates {
+    /// Best partition for `k = 1..=z` (element `k − 1`), `None` where infeasible.
+    pub table: Vec<Option<Partition>>,
+    /// The score of the whole track as one segment (the penalty rule's scale).
+    pub o_all: f64,
+    /// The number of samples.
+    pub n: usize,
+}
+
+/// The chosen segmentation of one track.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segmentation {
+    /// Label of every sample.
+    pub labels: Vec<Label>,
+    /// Number of segments.
+    pub k: usize,
+    /// The objective `Σ_explore o − Σ_exploit o`.
+    pub score: f64,
+    /// Index of the first sample of every segment but the first.
+    pub switch_indices: Vec<usize>,
+}
+
+/// The best segmentation of the track `pos` (sampled every `dt` s) for every `k ≤ z`. The GA
+/// draws from `rng::stream(seed, Domain::Genetic, index)`; the exact solver ignores both.
+pub fn candidates(
+    pos: &[[f64; 3]],
+    dt: f64,
+    cfg: &SegmentConfig,
+    solver: Solver,
+    seed: u64,
+    index: u64,
+) -> Result<Candidates, SegmentError> {
+    if let Some(i) = pos.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        return Err(SegmentError::NonFinite(i));
+    }
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(SegmentError::BadDt(dt));
+    }
+    let v = stencil_velocity(pos, dt).ok_or(SegmentError::TooShort(pos.len()))?;
+    let d = Dispersion::new(&v);
+    let min_len = cfg.min_len(dt).min(d.len());
+    let z = cfg.max_segments.max(1);
+    let table = match solver {
+        Solver::Exact => exact::solve(&d, min_len, z),
+        Solver::Ga => {
+            let mut rng = crate::rng::stream(seed, crate::rng::Domain::Genetic, index);
+            genetic::solve(&d, min_len, z, &cfg.ga, &mut rng)
+        }
+    };
+    Ok(Candidates { table, o_all: d.score(0, d.len()), n: d.len() })
+}
+
+impl Candidates {
+    /// The segmentation `rule` picks.
+    pub fn pick(&self, rule: Rule) -> Segmentation {
+        // k = 1 is always feasible (the minimum length is capped at the track length).
+        let i = select::choose(&self.table, rule, self.o_all).unwrap_or(0);
+        let p = self.table[i].clone().unwrap_or(Partition { first: Label::Exploit, cuts: Vec::new(), score: -self.o_all });
+        Segmentation { labels: p.labels(self.n), k: p.k(), score: p.score, switch_indices: p.cuts }
+    }
+}
+
+/// Segments one track: [`candidates`] then the `rule`'s pick.
+pub fn segment_track(
+    pos: &[[f64; 3]],
+    dt: f64,
+    cfg: &SegmentConfig,
+    solver: Solver,
+    rule: Rule,
+    seed: u64,
+    index: u64,
+) -> Result<Segmentation, SegmentError> {
+    Ok(candidates(pos, dt, cfg, solver, seed, index)?.pick(rule))
+}
+
+/// The label of one segment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Label {
+    /// Low velocity dispersion: surging along a steady heading.
+    Exploit,
+    /// High velocity dispersion: casting.
+    Explore,
+}
+
+impl Label {
+    /// The other label.
+    pub fn other(self) -> Self {
+        match self {
+            Label::Exploit => Label::Explore,
+            Label::Explore => Label::Exploit,
+        }
+    }
+
+    /// `+1` for exploration, `−1` for exploitation: the segment's sign in the objective.
+    pub fn sign(self) -> f64 {
+        match self {
+            Label::Explore => 1.0,
+            Label::Exploit => -1.0,
+        }
+    }
+
+    /// The lowercase name used in files: `explore` or `exploit`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Label::Explore => "explore",
+            Label::Exploit => "exploit",
+        }
+    }
+}
+
+/// A segmentation: the first segment's label and the cut indices.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Partition {
+    /// Label of the first segment; labels alternate from there.
+    pub first: Label,
+    /// Start index of every segment but the first, strictly increasing.
+    pub cuts: Vec<usize>,
+    /// The objective `Σ_explore o − Σ_exploit o`.
+    pub score: f64,
+}
+
+impl Partition {
+    /// The number of segments.
+    pub fn k(&self) -> usize {
+        self.cuts.len() + 1
+    }
+
+    /// The label of each of `n` samples.
+    pub fn labels(&self, n: usize) -> Vec<Label> {
+        let mut out = Vec::with_capacity(n);
+        let mut label = self.first;
+        let mut start = 0;
+        for &cut in self.cuts.iter().chain(std::iter::once(&n)) {
+            out.extend(std::iter::repeat_n(label, cut.min(n) - start.min(n)));
+            start = cut;
+            label = label.other();
+        }
+        out
+    }
+}
+
+/// The objective of cutting the track behind `d` at `cuts` (sorted), first label `first`.
+pub fn objective(d: &Dispersion, first: Label, cuts: &[usize]) -> f64 {
+    let mut total = 0.0;
+    let mut sign = first.sign();
+    let mut start = 0;
+    for &cut in cuts.iter().chain(std::iter::once(&d.len())) {
+        total += sign * d.score(start, cut);
+        sign = -sign;
+        start = cut;
+    }
+    total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::synthetic::SyntheticTrack;
+    use super::*;
+    use crate::rng::{Domain, stream};
+
+    pub(super) fn surge_cast_pub() -> (Vec<[f64; 3]>, Vec<Label>, f64) { surge_cast() }
+    fn surge_cast() -> (Vec<[f64; 3]>, Vec<Label>, f64) {
+        let dt = 1.0 / 75.0;
+        let phases = vec![
+            (Label::Exploit, 2.0),
+            (Label::Explore, 3.0),
+            (Label::Exploit, 1.6),
+            (Label::Explore, 2.4),
+            (Label::Exploit, 2.0),
+        ];
+        let shape = SyntheticTrack { dt, speed: 0.3, cast_leg_s: 0.4, noise_m: 0.001, phases };
+        let (pos, truth) = shape.generate(&mut stream(5, Domain::Stats, 0));
+        (pos, truth, dt)
+    }
+
+    /// Switch indices of a label sequence.
+    fn switches(labels: &[Label]) -> Vec<usize> {
+        (1..labels.len()).filter(|&i| labels[i] != labels[i - 1]).collect()
+    }
+
+    #[test]
+    fn surge_cast_switches_are_found_within_the_tolerance() {
+        let (pos, truth, dt) = surge_cast();
+        let want = switches(&truth);
+        assert_eq!(want, [150, 375, 495, 675]);
+        let cfg = SegmentConfig::default();
+        let tol = (cfg.tolerance_s / dt).round() as usize;
+        for (solver, rule) in [(Solver::Exact, Rule::default()), (Solver::Ga, Rule::default())] {
+            let s = segment_track(&pos, dt, &cfg, solver, rule, 1, 0).unwrap();
+            assert_eq!(s.k, 5, "{solver} {rule}: switches {:?}", s.switch_indices);
+            for (got, want) in s.switch_indices.iter().zip(&want) {
+                assert!(got.abs_diff(*want) <= tol, "{solver} {rule}: {:?} vs {want:?}", s.switch_indices);
+            }
+            assert_eq!(s.labels[0], Label::Exploit);
+            assert_eq!(switches(&s.labels), s.switch_indices);
+        }
+    }
+
+    #[test]
+    fn bad_tracks_are_refused_with_the_reason() {
+        let cfg = SegmentConfig::default();
+        let seg = |pos: &[[f64; 3]], dt| segment_track(pos, dt, &cfg, Solver::Exact, Rule::Elbow, 0, 0);
+        assert_eq!(seg(&[[0.0; 3]; 4], 0.1), Err(SegmentError::TooShort(4)));
+        assert_eq!(seg(&[[0.0; 3]; 9], -1.0), Err(SegmentError::BadDt(-1.0)));
+        let mut pos = vec![[0.0; 3]; 9];
+        pos[3][1] = f64::INFINITY;
+        assert_eq!(seg(&pos, 0.1), Err(SegmentError::NonFinite(3)));
+        // A track shorter than the minimum segment is one segment.
+        let s = seg(&[[0.0; 3]; 9], 0.01).unwrap();
+        assert_eq!((s.k, s.labels.len()), (1, 9));
+    }
+}
+#[cfg(test)]
+mod debug_tmp {
+    #[test]
+    fn print_table() {
+        let (pos, _t, dt) = super::tests::surge_cast_pub();
+        let c = super::candidates(&pos, dt, &Default::default(), super::Solver::Exact, 0, 0).unwrap();
+        println!("o_all {}", c.o_all);
+        for (i, p) in c.table.iter().enumerate() { let p = p.as_ref().unwrap(); println!("k {} S {:.4} rel {:.3} cuts {:?}", i+1, p.score, p.score / c.o_all, p.cuts); }
+    }
+}

@@ -1,0 +1,56 @@
+//! Statistics used by the fit: summaries, the k-sample Anderson–Darling test and PCA.
+
+pub mod anderson_darling;
+pub mod pca;
+
+use std::fmt;
+
+/// Mean ± sample standard deviation (n − 1 in the denominator) of a set of values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Summary {
+    /// Number of values.
+    pub n: usize,
+    /// Arithmetic mean (NaN when `n = 0`).
+    pub mean: f64,
+    /// Sample standard deviation (0 when `n = 1`, NaN when `n = 0`).
+    pub std: f64,
+}
+
+impl Summary {
+    /// Summarises `values` (two-pass, so large offsets do not lose precision).
+    pub fn of(values: &[f64]) -> Self {
+        let n = values.len();
+        if n == 0 {
+            return Self { n, mean: f64::NAN, std: f64::NAN };
+        }
+        let mean = values.iter().sum::<f64>() / n as f64;
+        let ss: f64 = values.iter().map(|v| (v - mean).powi(2)).sum();
+        let std = if n > 1 { (ss / (n - 1) as f64).sqrt() } else { 0.0 };
+        Self { n, mean, std }
+    }
+}
+
+impl fmt::Display for Summary {
+    /// `mean ± std` with the formatter's precision (default 3 decimals).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let p = f.precision().unwrap_or(3);
+        write!(f, "{:.p$} ± {:.p$}", self.mean, self.std)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn summary_of_known_values() {
+        // 2, 4, 4, 4, 5, 5, 7, 9: mean 5, Σ(x−5)² = 32, sample variance 32/7.
+        let s = Summary::of(&[2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0]);
+        assert_eq!(s.n, 8);
+        assert_eq!(s.mean, 5.0);
+        assert!((s.std - (32.0f64 / 7.0).sqrt()).abs() < 1e-15);
+        assert_eq!(format!("{s}"), "5.000 ± 2.138");
+        assert_eq!(format!("{:.1}", Summary::of(&[1.0])), "1.0 ± 0.0");
+        assert!(Summary::of(&[]).mean.is_nan());
+    }
+}

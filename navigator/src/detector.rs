@@ -1,0 +1,334 @@
+//! Online exploration/exploitation detector: labels a velocity stream, one sample per tick.
+//!
+//! It sees nothing but velocities (of the navigator, or of a real moth from its track), so it
+//! cannot peek at the navigator's phase. The signal is how much of the motion goes upwind:
+//! a surge (exploitation) flies up the wind, a cast (exploration) flies across it, and a hover
+//! barely moves. Two exponentially weighted means with time constant `tau` are kept, of the
+//! upwind speed `u = v·û` and of the speed `|v|`; their ratio `ρ = ū / s̄` is the *upwind
+//! alignment* (1 for a straight surge, ≈ 0 for a crosswind leg, negative when flying downwind).
+//!
+//! Hysteresis: the detector enters Exploit when `ρ > exploit_above` and `s̄ > min_speed`, and
+//! goes back to Explore when `ρ < explore_below` or `s̄ < min_speed`, and never switches twice
+//! within `min_dwell` seconds. Comparisons are done as products (`ū > θ·s̄`), so a tick costs
+//! one square root, a handful of multiplies and no division: O(1) time, 9 scalars of state,
+//! no panic path, and the same code runs in `f32` and in fixed point.
+
+use crate::{Scalar, Vec3};
+use core::fmt;
+
+/// The detector's label for a sample.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum EePhase {
+    /// Casting, hovering or waiting: low upwind alignment.
+    Explore = 0,
+    /// Surging up the wind.
+    Exploit = 1,
+}
+
+/// Detector parameters, in seconds and metres per second.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DetectorConfig {
+    /// Time constant of the running means, s (> 0).
+    pub tau: f32,
+    /// Upwind alignment above which Explore switches to Exploit (in `(explore_below, 1]`).
+    pub exploit_above: f32,
+    /// Upwind alignment below which Exploit switches to Explore (in `[-1, exploit_above)`).
+    pub explore_below: f32,
+    /// Mean speed below which the motion counts as hovering (Explore), m/s (≥ 0).
+    pub min_speed: f32,
+    /// Shortest time between two switches, s (≥ 0).
+    pub min_dwell: f32,
+    /// The upwind direction in the track's frame (normalised on construction). The
+    /// source-centred frame has the wind along +x, so upwind is −x.
+    pub upwind: Vec3<f32>,
+}
+
+impl Default for DetectorConfig {
+    fn default() -> Self {
+        Self {
+            tau: 0.06,
+            exploit_above: 0.7,
+            explore_below: 0.5,
+            min_speed: 0.03,
+            min_dwell: 0.1,
+            upwind: Vec3::new(-1.0, 0.0, 0.0),
+        }
+    }
+}
+
+/// A [`DetectorConfig`] field out of its allowed range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DetectorConfigError {
+    /// `dt` is not a positive finite number of seconds.
+    Dt(f32),
+    /// `tau` is not positive and finite.
+    Tau(f32),
+    /// `explore_below < exploit_above` within `[-1, 1]` does not hold.
+    Thresholds {
+        /// The given `explore_below`.
+        explore_below: f32,
+        /// The given `exploit_above`.
+        exploit_above: f32,
+    },
+    /// `min_speed` is negative or not finite.
+    MinSpeed(f32),
+    /// `min_dwell` is negative, not finite, or longer than 2³² ticks.
+    MinDwell(f32),
+    /// `upwind` is zero or not finite.
+    Upwind,
+}
+
+impl fmt::Display for DetectorConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::Dt(v) => write!(f, "detector dt = {v} s: must be a positive finite number"),
+            Self::Tau(v) => write!(f, "detector.tau = {v} s: must be a positive finite number"),
+            Self::Thresholds {
+                explore_below,
+                exploit_above,
+            } => write!(
+                f,
+                "detector thresholds explore_below = {explore_below}, exploit_above = \
+                 {exploit_above}: need -1 <= explore_below < exploit_above <= 1"
+            ),
+            Self::MinSpeed(v) => write!(f, "detector.min_speed = {v} m/s: must be >= 0"),
+            Self::MinDwell(v) => write!(f, "detector.min_dwell = {v} s: must be >= 0 and finite"),
+            Self::Upwind => write!(f, "detector.upwind: must be a non-zero finite vector"),
+        }
+    }
+}
+
+impl core::error::Error for DetectorConfigError {}
+
+/// The streaming detector; see the module docs for the rule.
+#[derive(Clone, Debug)]
+pub struct Detector<S> {
+    upwind: Vec3<S>,
+    alpha: S,
+    exploit_above: S,
+    explore_below: S,
+    min_speed: S,
+    mean_upwind: S,
+    mean_speed: S,
+    min_dwell_ticks: u16,
+    ticks_since_switch: u16,
+    phase: EePhase,
+}
+
+impl<S: Scalar> Detector<S> {
+    /// A detector for samples `dt` seconds apart, starting in Explore with zero means.
+    pub fn new(cfg: &DetectorConfig, dt: f32) -> Result<Self, DetectorConfigError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(DetectorConfigError::Dt(dt));
+        }
+        if !(cfg.tau.is_finite() && cfg.tau > 0.0) {
+            return Err(DetectorConfigError::Tau(cfg.tau));
+        }
+        let (lo, hi) = (cfg.explore_below, cfg.exploit_above);
+        if !(-1.0 <= lo && lo < hi && hi <= 1.0) {
+            return Err(DetectorConfigError::Thresholds {
+                explore_below: lo,
+                exploit_above: hi,
+            });
+        }
+        if !(cfg.min_speed.is_finite() && cfg.min_speed >= 0.0) {
+            return Err(DetectorConfigError::MinSpeed(cfg.min_speed));
+        }
+        let dwell = cfg.min_dwell / dt;
+        if !(cfg.min_dwell >= 0.0 && dwell < f32::from(u16::MAX)) {
+            return Err(DetectorConfigError::MinDwell(cfg.min_dwell));
+        }
+        let u = cfg.upwind;
+        let n = Scalar::sqrt(u.x * u.x + u.y * u.y + u.z * u.z);
+        if !(n.is_finite() && n > 1e-6) {
+            return Err(DetectorConfigError::Upwind);
+        }
+        Ok(Self {
+            upwind: Vec3::from_f32(u.x / n, u.y / n, u.z / n),
+            // The exact discretisation 1 − e^(−dt/τ) needs `exp`; dt/(τ + dt) agrees to first
+            // order and stays in (0, 1) for any positive dt and τ.
+            alpha: S::from_f32(dt / (cfg.tau + dt)),
+            exploit_above: S::from_f32(hi),
+            explore_below: S::from_f32(lo),
+            min_speed: S::from_f32(cfg.min_speed),
+            mean_upwind: S::ZERO,
+            mean_speed: S::ZERO,
+            min_dwell_ticks: (dwell + 0.5) as u16,
+            ticks_since_switch: 0,
+            phase: EePhase::Explore,
+        })
+    }
+
+    /// Feeds one velocity sample (m/s) and returns the label for it. A non-finite sample is
+    /// skipped: the means stay as they were.
+    pub fn push(&mut self, v: Vec3<S>) -> EePhase {
+        self.ticks_since_switch = self.ticks_since_switch.saturating_add(1);
+        if !v.is_finite() {
+            return self.phase;
+        }
+        let a = self.alpha;
+        self.mean_upwind += a * (v.dot(self.upwind) - self.mean_upwind);
+        self.mean_speed += a * (v.norm() - self.mean_speed);
+        if self.ticks_since_switch < self.min_dwell_ticks {
+            return self.phase;
+        }
+        let moving = self.mean_speed > self.min_speed;
+        let next = match self.phase {
+            EePhase::Explore
+                if moving && self.mean_upwind > self.exploit_above * self.mean_speed =>
+            {
+                EePhase::Exploit
+            }
+            EePhase::Exploit
+                if !moving || self.mean_upwind < self.explore_below * self.mean_speed =>
+            {
+                EePhase::Explore
+            }
+            p => p,
+        };
+        if next != self.phase {
+            self.phase = next;
+            self.ticks_since_switch = 0;
+        }
+        self.phase
+    }
+
+    /// The current label.
+    pub fn phase(&self) -> EePhase {
+        self.phase
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DT: f32 = 1.0 / 75.0;
+
+    fn run(det: &mut Detector<f32>, v: Vec3<f32>, ticks: usize) -> EePhase {
+        let mut p = det.phase();
+        for _ in 0..ticks {
+            p = det.push(v);
+        }
+        p
+    }
+
+    #[test]
+    fn labels_surge_cast_and_hover() {
+        let mut d = Detector::<f32>::new(&DetectorConfig::default(), DT).unwrap();
+        let surge = Vec3::new(-0.3, 0.02, 0.0);
+        let cast = Vec3::new(-0.05, 0.3, 0.05);
+        assert_eq!(run(&mut d, surge, 40), EePhase::Exploit);
+        assert_eq!(run(&mut d, cast, 40), EePhase::Explore);
+        assert_eq!(run(&mut d, surge, 40), EePhase::Exploit);
+        // Hovering (speed 1 cm/s < min_speed) is exploration even if it drifts upwind.
+        assert_eq!(
+            run(&mut d, Vec3::new(-0.01, 0.0, 0.0), 75),
+            EePhase::Explore
+        );
+        assert_eq!(run(&mut d, surge, 40), EePhase::Exploit);
+        // Flying downwind is never exploitation.
+        assert_eq!(run(&mut d, Vec3::new(0.3, 0.0, 0.0), 75), EePhase::Explore);
+    }
+
+    /// With alpha = dt/(τ+dt) the upwind mean after n surge ticks from rest is
+    /// s·(1 − (1−α)ⁿ) and the speed mean the same, so ρ = 1 at once and the switch waits only
+    /// for s̄ > min_speed: 0.3·(1 − (1−α)ⁿ) > 0.03 ⇔ n > ln(0.9)/ln(1−α) = 0.44 → n = 1, then
+    /// held back by min_dwell = round(0.1·75) = 8 ticks (counted from construction).
+    #[test]
+    fn switch_time_is_as_computed_by_hand() {
+        let mut d = Detector::<f32>::new(&DetectorConfig::default(), DT).unwrap();
+        let surge = Vec3::new(-0.3, 0.0, 0.0);
+        let ticks: [EePhase; 10] = core::array::from_fn(|_| d.push(surge));
+        let first = ticks.iter().position(|&p| p == EePhase::Exploit);
+        assert_eq!(first, Some(7)); // the 8th sample
+        // Now a pure crosswind leg at the same speed: ū decays as (1−α)ⁿ·ū₀ while s̄ does not
+        // drop, so ρ ≤ (1−α)ⁿ with α = (1/75)/(0.06 + 1/75) = 0.18182, below 0.5 from n = 4 on.
+        // The dwell (8 ticks since the switch; samples 9 and 10 already counted 2) ends at
+        // n = 6, which binds: the switch is at the 6th crosswind sample.
+        let cross = Vec3::new(0.0, 0.3, 0.0);
+        let back: [EePhase; 10] = core::array::from_fn(|_| d.push(cross));
+        assert_eq!(back.iter().position(|&p| p == EePhase::Explore), Some(5));
+    }
+
+    #[test]
+    fn hysteresis_holds_between_thresholds() {
+        let mut d = Detector::<f32>::new(&DetectorConfig::default(), DT).unwrap();
+        assert_eq!(run(&mut d, Vec3::new(-0.3, 0.0, 0.0), 40), EePhase::Exploit);
+        // ρ = 0.6 is between 0.5 and 0.7: stays Exploit...
+        assert_eq!(
+            run(&mut d, Vec3::new(-0.18, 0.24, 0.0), 200),
+            EePhase::Exploit
+        );
+        assert_eq!(run(&mut d, Vec3::new(0.0, 0.3, 0.0), 40), EePhase::Explore);
+        // ...and stays Explore on the way back.
+        assert_eq!(
+            run(&mut d, Vec3::new(-0.18, 0.24, 0.0), 200),
+            EePhase::Explore
+        );
+    }
+
+    #[test]
+    fn non_finite_samples_are_skipped() {
+        let mut d = Detector::<f32>::new(&DetectorConfig::default(), DT).unwrap();
+        run(&mut d, Vec3::new(-0.3, 0.0, 0.0), 40);
+        assert_eq!(
+            run(&mut d, Vec3::new(f32::NAN, 0.0, f32::INFINITY), 100),
+            EePhase::Exploit
+        );
+        assert!(d.mean_speed.is_finite() && d.mean_upwind.is_finite());
+    }
+
+    #[test]
+    fn bad_config_names_the_field() {
+        let ok = DetectorConfig::default();
+        let err = |c: DetectorConfig, dt| Detector::<f32>::new(&c, dt).unwrap_err();
+        assert_eq!(err(ok, 0.0), DetectorConfigError::Dt(0.0));
+        assert_eq!(
+            err(DetectorConfig { tau: -1.0, ..ok }, DT),
+            DetectorConfigError::Tau(-1.0)
+        );
+        let e = err(
+            DetectorConfig {
+                explore_below: 0.8,
+                ..ok
+            },
+            DT,
+        );
+        assert!(matches!(e, DetectorConfigError::Thresholds { .. }));
+        let e = err(
+            DetectorConfig {
+                min_speed: f32::NAN,
+                ..ok
+            },
+            DT,
+        );
+        assert!(matches!(e, DetectorConfigError::MinSpeed(v) if v.is_nan()));
+        assert_eq!(
+            err(
+                DetectorConfig {
+                    upwind: Vec3::new(0.0, 0.0, 0.0),
+                    ..ok
+                },
+                DT
+            ),
+            DetectorConfigError::Upwind
+        );
+        assert_eq!(
+            err(
+                DetectorConfig {
+                    min_dwell: 1e9,
+                    ..ok
+                },
+                DT
+            ),
+            DetectorConfigError::MinDwell(1e9)
+        );
+    }
+
+    #[test]
+    fn state_is_small() {
+        assert!(core::mem::size_of::<Detector<f32>>() <= 48);
+    }
+}

@@ -1,0 +1,55 @@
+//! Bounded-acceleration velocity follower: the paper's second modification, usable on a robot
+//! as a set-point shaper between the navigator and the motor controller.
+
+use crate::config::{ConfigError, check_dt};
+use crate::{Scalar, Vec3};
+
+/// Moves an actual velocity toward a desired one by at most `a_max·dt` per tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Follower<S> {
+    /// Largest velocity change per tick, m/s (`a_max·dt`; may be infinite).
+    max_dv: S,
+    /// Current actual velocity, m/s.
+    velocity: Vec3<S>,
+}
+
+impl<S: Scalar> Follower<S> {
+    /// A follower at rest with acceleration bound `a_max` (m/s², `> 0`, may be
+    /// `f32::INFINITY` for no bound) and control period `dt` (s).
+    pub fn new(a_max: f32, dt: f32) -> Result<Self, ConfigError> {
+        check_dt(dt)?;
+        if a_max.is_nan() || a_max <= 0.0 {
+            return Err(ConfigError {
+                parameter: "a_max",
+                reason: "must be > 0 m/s^2 (or infinite)",
+            });
+        }
+        Ok(Self {
+            max_dv: S::from_f32(a_max * dt),
+            velocity: Vec3::ZERO,
+        })
+    }
+
+    /// Steps toward `desired` and returns the new actual velocity. A non-finite `desired` (or a
+    /// difference too large to measure) is ignored: the velocity is kept.
+    pub fn step(&mut self, desired: Vec3<S>) -> Vec3<S> {
+        let dv = desired - self.velocity;
+        if dv.is_finite() {
+            let n = dv.norm();
+            if !n.is_finite() {
+                return self.velocity;
+            }
+            self.velocity = if n > self.max_dv {
+                self.velocity + dv.scale(self.max_dv / n)
+            } else {
+                desired
+            };
+        }
+        self.velocity
+    }
+
+    /// The current actual velocity, m/s.
+    pub fn velocity(&self) -> Vec3<S> {
+        self.velocity
+    }
+}

@@ -1,0 +1,46 @@
+//! The wind-aligned frame the navigator steers in, kept from the last good wind reading.
+
+use crate::{Scalar, Vec3};
+
+/// Unit vectors derived from the sensed wind: upwind `u`, horizontal crosswind `c` (⟂ wind) and
+/// `n` (⟂ wind and `c`, pointing up). For a wind along +x: `u = −x`, `c = +y`, `n = +z`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct WindFrame<S> {
+    /// Unit vector against the last good wind.
+    pub upwind: Vec3<S>,
+    /// Horizontal unit vector perpendicular to the last wind with a horizontal part.
+    pub cross: Vec3<S>,
+}
+
+impl<S: Scalar> WindFrame<S> {
+    /// The frame for a wind along +x (used until the first good reading).
+    pub fn initial() -> Self {
+        Self {
+            upwind: Vec3::new(-S::ONE, S::ZERO, S::ZERO),
+            cross: Vec3::new(S::ZERO, S::ONE, S::ZERO),
+        }
+    }
+
+    /// Takes a new wind reading; zero, tiny or non-finite readings leave the frame unchanged.
+    #[inline]
+    pub fn update(&mut self, wind: Vec3<S>) {
+        if let Some(u) = (-wind).normalized() {
+            self.upwind = u;
+        }
+    }
+
+    /// Recomputes `cross` from `upwind` (`ẑ × wind`); a vertical wind keeps the previous one,
+    /// which is horizontal and therefore still perpendicular to it.
+    #[inline]
+    pub fn refresh_cross(&mut self) {
+        if let Some(c) = Vec3::new(self.upwind.y, -self.upwind.x, S::ZERO).normalized() {
+            self.cross = c;
+        }
+    }
+
+    /// Unit vector ⟂ wind and `cross`, with a non-negative vertical component.
+    #[inline]
+    pub fn up(&self) -> Vec3<S> {
+        self.cross.cross(self.upwind)
+    }
+}

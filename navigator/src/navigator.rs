@@ -1,0 +1,244 @@
+//! The navigator: phase logic, timers and the per-phase direction rules.
+
+use crate::config::{ConfigError, NavigatorConfig};
+use crate::frame::WindFrame;
+use crate::plan::{CastPlan, Plan, Rot, Schedule, SurgePlan, WaitPlan};
+use crate::trig::cos_sin;
+use crate::{Command, Phase, Scalar, Sense, Vec3};
+use rand_core::RngCore;
+
+/// A memoryless moth-like navigator: one [`step`](Navigator::step) per control tick.
+///
+/// The only state is the phase, integer tick counters, the cast side and leg counter, the last
+/// good wind direction, the random-walk heading and the random generator.
+#[derive(Clone, Debug)]
+pub struct Navigator<S: Scalar, R: RngCore> {
+    plan: Plan<S>,
+    phase: Phase,
+    frame: WindFrame<S>,
+    /// Current cast side, `+1` or `−1` (also the side of an angled surge).
+    side: S,
+    prev_odor: bool,
+    /// Ticks since the last tick with odor (0 on a tick with odor), saturating.
+    since_detection: u32,
+    /// Consecutive odor ticks of the current or last patch, saturating.
+    patch: u32,
+    /// Current hold time, ticks.
+    hold: u32,
+    /// Length of the first leg of the next cast, ticks.
+    first_leg: u32,
+    /// Index of the current cast leg (0 = first of this cast phase), saturating.
+    leg_index: u32,
+    /// Ticks left in the current cast leg.
+    leg_left: u32,
+    /// Nominal length of the current leg in ticks (before rounding), for expanding casts.
+    leg_nominal: f32,
+    /// Random-walk heading (horizontal unit vector).
+    heading: Vec3<S>,
+    rng: R,
+}
+
+/// `round(n·factor)` ticks, at least one (the cast saturates, NaN cannot occur: factor is finite).
+#[inline]
+fn scaled_ticks(n: u32, factor: f32) -> u32 {
+    ((n as f32 * factor + 0.5) as u32).max(1)
+}
+
+impl<S: Scalar, R: RngCore> Navigator<S, R> {
+    /// Validates `config` for the control period `dt` (s) and builds a navigator in the `Wait`
+    /// phase. Two random draws pick the initial cast side and random-walk heading.
+    pub fn new(config: &NavigatorConfig, dt: f32, mut rng: R) -> Result<Self, ConfigError> {
+        let plan = Plan::new(config, dt)?;
+        let side = if rng.next_u32() & 1 == 0 {
+            S::ONE
+        } else {
+            -S::ONE
+        };
+        let angle = rng.next_u32() as f32 * (core::f32::consts::TAU / 4_294_967_296.0);
+        let (c, s) = cos_sin(angle);
+        let first_leg = match plan.cast {
+            CastPlan::Legs { base, .. } => base,
+            CastPlan::Hover | CastPlan::Crosswind => 1,
+        };
+        Ok(Self {
+            phase: Phase::Wait,
+            frame: WindFrame::initial(),
+            side,
+            prev_odor: false,
+            since_detection: 0,
+            patch: 0,
+            hold: plan.hold,
+            first_leg,
+            leg_index: 0,
+            leg_left: 0,
+            leg_nominal: 0.0,
+            heading: Vec3::from_f32(c, s, 0.0),
+            plan,
+            rng,
+        })
+    }
+
+    /// The phase of the last command (`Wait` before the first step).
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// One control tick: reads the sensors, returns the desired velocity and its phase.
+    #[inline]
+    pub fn step(&mut self, sense: Sense<S>) -> Command<S> {
+        self.frame.update(sense.wind);
+        let phase = self.next_phase(sense.odor);
+        if phase == Phase::Explore && self.phase != Phase::Explore {
+            self.start_cast();
+        }
+        self.phase = phase;
+        let direction = match phase {
+            Phase::Wait => self.wait_direction(),
+            Phase::Exploit => self.surge_direction(sense.odor),
+            Phase::Explore => self.cast_direction(),
+        };
+        Command {
+            velocity: direction.scale(self.plan.speed),
+            phase,
+        }
+    }
+
+    /// Updates the detection timers and returns this tick's phase.
+    #[inline]
+    fn next_phase(&mut self, odor: bool) -> Phase {
+        let was = self.prev_odor;
+        self.prev_odor = odor;
+        if odor {
+            self.patch = if was { self.patch.saturating_add(1) } else { 1 };
+            self.since_detection = 0;
+            return Phase::Exploit;
+        }
+        if was
+            && let SurgePlan::Crossing {
+                hold_factor,
+                first_leg_factor,
+            } = self.plan.surge
+        {
+            self.hold = scaled_ticks(self.patch, hold_factor);
+            if let CastPlan::Legs { .. } = self.plan.cast {
+                self.first_leg = scaled_ticks(self.patch, first_leg_factor);
+            }
+        }
+        self.since_detection = self.since_detection.saturating_add(1);
+        match self.phase {
+            Phase::Wait => Phase::Wait,
+            _ if self.since_detection <= self.hold => Phase::Exploit,
+            _ => Phase::Explore,
+        }
+    }
+
+    /// Entering a cast: turn to the other side and start the first leg.
+    fn start_cast(&mut self) {
+        self.side = -self.side;
+        self.leg_index = 0;
+        self.leg_left = self.first_leg;
+        if let CastPlan::Legs { base, .. } = self.plan.cast {
+            self.leg_nominal = base as f32;
+        }
+    }
+
+    #[inline]
+    fn surge_direction(&mut self, odor: bool) -> Vec3<S> {
+        let rot = match self.plan.surge {
+            SurgePlan::Upwind | SurgePlan::Crossing { .. } => return self.frame.upwind,
+            SurgePlan::LiConstant(_) if odor => return self.frame.upwind,
+            SurgePlan::Angled(rot) | SurgePlan::LiConstant(rot) => rot,
+            SurgePlan::LiProgressive {
+                early,
+                mid,
+                late,
+                early_ticks,
+                mid_ticks,
+            } => {
+                if self.since_detection < early_ticks {
+                    early
+                } else if self.since_detection < mid_ticks {
+                    mid
+                } else {
+                    late
+                }
+            }
+        };
+        self.angled(rot)
+    }
+
+    /// Upwind turned by `rot` toward the current side, in the horizontal crosswind direction.
+    #[inline]
+    fn angled(&mut self, rot: Rot<S>) -> Vec3<S> {
+        self.frame.refresh_cross();
+        rot.toward(self.frame.upwind, self.frame.cross.scale(self.side))
+    }
+
+    #[inline]
+    fn cast_direction(&mut self) -> Vec3<S> {
+        let (base, schedule) = match self.plan.cast {
+            CastPlan::Hover => return Vec3::ZERO,
+            CastPlan::Crosswind => {
+                self.frame.refresh_cross();
+                return self.frame.cross.scale(self.side);
+            }
+            CastPlan::Legs { base, schedule } => (base, schedule),
+        };
+        if self.leg_left == 0 {
+            self.leg_index = self.leg_index.saturating_add(1);
+            self.side = -self.side;
+            self.leg_left = match schedule {
+                Schedule::Fixed => base,
+                Schedule::Expanding { growth } => {
+                    self.leg_nominal *= growth;
+                    scaled_ticks(1, self.leg_nominal)
+                }
+                Schedule::Sweeps { every, long } => {
+                    if self.leg_index.saturating_add(1) % every == 0 {
+                        long
+                    } else {
+                        base
+                    }
+                }
+            };
+        }
+        self.leg_left -= 1;
+        self.frame.refresh_cross();
+        let vert = if self.leg_index & 2 == 0 {
+            self.plan.leg_vert
+        } else {
+            -self.plan.leg_vert
+        };
+        self.frame.cross.scale(self.side * self.plan.leg_cross) + self.frame.up().scale(vert)
+    }
+
+    #[inline]
+    fn wait_direction(&mut self) -> Vec3<S> {
+        match self.plan.wait {
+            WaitPlan::Hover => Vec3::ZERO,
+            WaitPlan::Crosswind => {
+                self.frame.refresh_cross();
+                self.frame.cross.scale(self.side)
+            }
+            WaitPlan::Walk(rot) => {
+                let sin = if self.rng.next_u32() & 1 == 0 {
+                    rot.sin
+                } else {
+                    -rot.sin
+                };
+                let h = self.heading;
+                let turned = Vec3::new(
+                    h.x * rot.cos - h.y * sin,
+                    h.x * sin + h.y * rot.cos,
+                    S::ZERO,
+                );
+                // One Newton step toward unit length (no sqrt, no division): keeps |h| at 1
+                // to rounding however long the walk lasts.
+                let half = S::from_f32(0.5);
+                let k = S::from_f32(1.5) - half * turned.norm_sq();
+                self.heading = turned.scale(k);
+                self.heading
+            }
+        }
+    }
+}

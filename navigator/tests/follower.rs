@@ -1,0 +1,58 @@
+//! The bounded-acceleration follower never changes velocity by more than `a_max·dt` per tick.
+
+use mothnav_navigator::{Follower, Vec3};
+use proptest::prelude::*;
+
+fn target() -> impl Strategy<Value = Vec3<f32>> {
+    let c = || prop_oneof![8 => -3.0f32..3.0, 1 => Just(f32::NAN), 1 => Just(f32::INFINITY), 1 => Just(1e30f32)];
+    (c(), c(), c()).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+proptest! {
+    #[test]
+    fn change_per_tick_is_bounded(
+        a_max in 0.01f32..50.0,
+        dt in 1e-4f32..0.1,
+        targets in proptest::collection::vec(target(), 1..300),
+    ) {
+        let mut f = Follower::<f32>::new(a_max, dt).unwrap();
+        let bound = a_max * dt * (1.0 + 1e-5);
+        for d in targets {
+            let before = f.velocity();
+            let after = f.step(d);
+            prop_assert!(after.is_finite());
+            prop_assert_eq!(after, f.velocity());
+            prop_assert!((after - before).norm() <= bound, "|dv| = {} > {}", (after - before).norm(), bound);
+            if d.is_finite() && (d - before).norm() <= a_max * dt {
+                prop_assert_eq!(after, d, "a reachable target is reached");
+            }
+        }
+    }
+}
+
+#[test]
+fn reaches_a_target_in_distance_over_a_max_dt_ticks() {
+    // From rest to |v| = 0.5 m/s with a_max = 2 m/s², dt = 0.01 s: 0.02 m/s per tick, 25 ticks.
+    let mut f = Follower::<f32>::new(2.0, 0.01).unwrap();
+    let d = Vec3::new(0.3, 0.4, 0.0);
+    for k in 1..=24 {
+        let v = f.step(d);
+        assert!((v.norm() - 0.02 * k as f32).abs() < 1e-5, "tick {k}: {v:?}");
+        assert!(
+            (v.x / v.y - 0.75).abs() < 1e-5,
+            "moves straight toward the target"
+        );
+    }
+    let v = f.step(d);
+    assert!((v - d).norm() < 1e-6);
+    assert_eq!(f.step(d), d);
+}
+
+#[test]
+fn infinite_bound_follows_immediately_and_bad_targets_are_ignored() {
+    let mut f = Follower::<f32>::new(f32::INFINITY, 0.01).unwrap();
+    let d = Vec3::new(-0.2, 0.1, 0.3);
+    assert_eq!(f.step(d), d);
+    assert_eq!(f.step(Vec3::new(f32::NAN, 0.0, 0.0)), d);
+    assert_eq!(f.step(Vec3::new(0.0, f32::NEG_INFINITY, 0.0)), d);
+}

@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# Builds the firmware for Cortex-M4F (f32), Cortex-M0 (Q16.16 fixed point) and RV32IMC (f32),
+# runs each under QEMU on the golden sensor trace (tests/golden/, written and checked by
+# `cargo test --test golden`), and prints one `target=… steps=… instructions_per_step=…` line
+# per target. Then checks that the step links with `panic-never` on every target and prints the
+# flash/RAM of each image (`size` from binutils, or rustup's llvm-size). Fails loudly on any
+# missing tool, build error, mismatch or budget overrun.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+fw=$root/firmware
+export CARGO_TARGET_DIR=${FIRMWARE_TARGET_DIR:-$root/target/firmware}
+
+say() { echo "firmware.sh: $*" >&2; }
+die() { say "FAILED: $*"; exit 1; }
+
+# --- tools -----------------------------------------------------------------------------------
+need_apt=()
+command -v qemu-system-arm >/dev/null || need_apt+=(qemu-system-arm)
+command -v qemu-system-riscv32 >/dev/null || need_apt+=(qemu-system-misc)
+if ((${#need_apt[@]})); then
+    say "installing ${need_apt[*]} (apt)"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq || die "apt-get update"
+    if ! apt-get install -y -qq --no-install-recommends "${need_apt[@]}"; then
+        # Debian 12 machines whose qemu-utils comes from bookworm-backports need QEMU from
+        # there too (the stable qemu-system-* conflicts with it).
+        codename=$(. /etc/os-release && echo "${VERSION_CODENAME:-}")
+        [[ -n $codename ]] || die "apt-get install ${need_apt[*]}"
+        say "retrying from ${codename}-backports"
+        # Same mirror as the machine's own Debian sources, backports suite.
+        mirror=$(awk '/^URIs:/ {print $2; exit}' /etc/apt/sources.list.d/*.sources 2>/dev/null || true)
+        [[ -n $mirror ]] || mirror=$(awk '$1 == "deb" && $0 !~ /security/ {print $2; exit}' \
+            /etc/apt/sources.list 2>/dev/null || true)
+        [[ -n $mirror ]] || die "no Debian mirror in the apt sources to add ${codename}-backports from"
+        echo "deb ${mirror} ${codename}-backports main" \
+            >/etc/apt/sources.list.d/${codename}-backports.list
+        apt-get update -qq || die "apt-get update (backports)"
+        apt-get install -y -qq --no-install-recommends -t "${codename}-backports" "${need_apt[@]}" \
+            || die "apt-get install ${need_apt[*]}"
+    fi
+fi
+command -v qemu-system-arm >/dev/null || die "qemu-system-arm not found after install"
+command -v qemu-system-riscv32 >/dev/null || die "qemu-system-riscv32 not found after install"
+
+targets=(thumbv7em-none-eabihf thumbv6m-none-eabi riscv32imc-unknown-none-elf)
+installed=$(rustup target list --installed)
+for t in "${targets[@]}"; do
+    grep -qx "$t" <<<"$installed" || rustup target add "$t" || die "rustup target add $t"
+done
+
+for f in trace.bin expected_f32.bin expected_fix.bin; do
+    [[ -f $root/tests/golden/$f ]] || die "tests/golden/$f missing: run 'cargo test --test golden'"
+done
+
+# A size tool: GNU size for ELF from binutils, else rustup's llvm-size.
+size_tool=""
+if command -v llvm-size >/dev/null; then size_tool=llvm-size
+elif sysroot=$(rustc --print sysroot) && ls "$sysroot"/lib/rustlib/*/bin/llvm-size >/dev/null 2>&1; then
+    size_tool=$(ls "$sysroot"/lib/rustlib/*/bin/llvm-size | head -n1)
+elif command -v size >/dev/null; then size_tool=size
+fi
+
+# --- build, run, measure ---------------------------------------------------------------------
+features_of() { [[ $1 == thumbv6m-none-eabi ]] && echo "fixed" || echo ""; }
+
+cd "$fw"
+status=0
+for t in "${targets[@]}"; do
+    feats=$(features_of "$t")
+    cargo build --release --quiet --target "$t" --features "$feats" || die "build for $t"
+    elf=$CARGO_TARGET_DIR/$t/release/mothnav-firmware
+    # The runner from .cargo/config.toml, with a timeout so a hung guest cannot stall CI.
+    if ! out=$(timeout 120 cargo run --release --quiet --target "$t" --features "$feats" 2>&1); then
+        say "$t: run failed:"; echo "$out" >&2; status=1; continue
+    fi
+    line=$(grep '^target=' <<<"$out") || { say "$t: no result line:"; echo "$out" >&2; status=1; continue; }
+    echo "$line"
+    # Bars (DESIGN/issue 7): ≤ 400 instructions per tick on M4F f32, ≤ 1500 on M0 fixed.
+    ips=$(sed -n 's/.*instructions_per_step=\([0-9.]*\).*/\1/p' <<<"$line")
+    case $t in
+        thumbv7em-none-eabihf) bar=400 ;; thumbv6m-none-eabi) bar=1500 ;; *) bar="" ;;
+    esac
+    if [[ -n $bar ]] && ! awk -v x="$ips" -v b="$bar" 'BEGIN { exit !(x <= b) }'; then
+        say "$t: $ips instructions per step exceeds the bar of $bar"; status=1
+    fi
+    if [[ -n $size_tool ]]; then
+        "$size_tool" -A "$elf" | awk -v t="$t" '
+            $1 ~ /^\.(vector_table|text|rodata|data|init|trap)/ { flash += $2 }
+            $1 ~ /^\.(data|bss|uninit)$/ { ram += $2 }
+            $1 == ".rodata" { golden = $2 }
+            END { printf "size target=%s flash=%d ram_static=%d (rodata incl. golden files=%d)\n", t, flash, ram, golden }'
+    fi
+done
+
+# --- panic-never: the step and the replay loop have no panic path ------------------------------
+for t in "${targets[@]}"; do
+    feats="panic-never $(features_of "$t")"
+    cargo build --release --quiet --target "$t" --features "$feats" \
+        || die "panic-never link for $t failed: a panic path survived"
+    echo "panic-never target=$t ok"
+done
+
+exit $status

@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""Time pompy 0.1.1 on the scenario that `benches/plume.rs` (group `pompy_equivalent`) runs in mothnav.
+
+Scenario (the issue-3 bar): a 3 m x 1 m tunnel (x in [-0.2, 2.8], y in [-0.5, 0.5]), source at
+the origin, mean wind 0.25 m/s along +x, dt = 0.01 s, Poisson puff release 20/s, puff initial
+radius 0.01 m, squared-radius growth 1e-4 m^2/s, centre-relative diffusivity 3e-4 m^2/s, a 13 x 5
+wind grid with the same eddy diffusivity (0.1 m^2/s) and boundary noise of 3 % of the mean.
+Each step: advance the wind, advance the plume, then every agent senses the concentration at its
+position (pompy's vectorised `calc_conc_list`, the fastest way pompy offers) and the wind at its
+position (`velocity_at_pos`), and moves upwind at 0.2 m/s. After a 15 s warm-up (not timed) the
+loop is timed over `--seconds` simulated seconds.
+
+Reports (a) agent-steps per second with 100 agents sharing the plume, and (b) wall time per
+simulated second with one agent alone.
+
+pompy 0.1.1 is broken under numpy >= 2 (`float()` of a 1x1 array in `WindModel.velocity_at_pos`);
+this script patches that method at run time (`.item()` instead of `float()`), so a plain
+`pip install pompy numpy scipy` is all it needs:
+
+    python3 -m venv /tmp/pompy && /tmp/pompy/bin/pip install pompy==0.1.1 numpy scipy
+    /tmp/pompy/bin/python scripts/pompy_bench.py
+"""
+
+import argparse
+import json
+import time
+
+import numpy as np
+from pompy import models, processors
+
+DT = 0.01
+SPEED = 0.25
+WARMUP_S = 15.0
+
+
+def velocity_at_pos(self, x, y):
+    """pompy's `WindModel.velocity_at_pos` with `float(a)` replaced by `a.item()` (numpy >= 2)."""
+    if not self._interp_set:
+        self._set_interpolators()
+    return np.array([self._interp_u(x, y).item(), self._interp_v(x, y).item()])
+
+
+models.WindModel.velocity_at_pos = velocity_at_pos
+
+
+def make_plume(seed):
+    """The equivalent pompy wind and plume models."""
+    rng = np.random.RandomState(seed)
+    region = models.Rectangle(-0.2, 2.8, -0.5, 0.5)
+    # pompy's PDE has 0.5*k: k = 0.2 is mothnav's K = 0.1 m^2/s. Its boundary noise is a
+    # second-order filter with stationary std gain*sqrt(bandwidth/(4*damping)): critically damped
+    # (damping 1) with bandwidth 0.5 rad/s and gain 2*sigma/sqrt(bandwidth) gives sigma = 3 % of U.
+    sigma = 0.03 * SPEED
+    bandwidth = 0.5
+    wind = models.WindModel(
+        region, n_x=13, n_y=5, u_av=SPEED, v_av=0.0, k_x=0.2, k_y=0.2,
+        noise_gain=2 * sigma / bandwidth**0.5, noise_damp=1.0, noise_bandwidth=bandwidth, rng=rng)
+    # pompy's random walk moves scale*N(0,1)*dt per step, i.e. diffusivity scale^2*dt/2.
+    plume = models.PlumeModel(
+        region, (0.0, 0.0, 0.0), wind, model_z_disp=True,
+        centre_rel_diff_scale=(2 * 3e-4 / DT) ** 0.5, puff_init_rad=0.01, puff_spread_rate=1e-4,
+        puff_release_rate=20, init_num_puffs=0, max_num_puffs=5000, rng=rng)
+    return wind, plume
+
+
+def run(agents, seconds, seed):
+    """Wall seconds for `seconds` simulated seconds with `agents` agents, and the mean puff count."""
+    wind, plume = make_plume(seed)
+    for _ in range(int(round(WARMUP_S / DT))):
+        wind.update(DT)
+        plume.update(DT)
+    calc = processors.ConcentrationValueCalculator(1.0)
+    x = np.linspace(2.0, 2.5, agents)
+    y = np.linspace(-0.2, 0.2, agents)
+    steps = int(round(seconds / DT))
+    puffs = 0
+    start = time.perf_counter()
+    for _ in range(steps):
+        wind.update(DT)
+        plume.update(DT)
+        conc = calc.calc_conc_list(plume.puff_array, x, y, 0.0)
+        winds = [wind.velocity_at_pos(xi, yi) for xi, yi in zip(x, y)]
+        x = np.maximum(x - 0.2 * DT, 0.0)
+        puffs += len(plume.puffs)
+        assert np.all(np.isfinite(conc)) and np.all(np.isfinite(winds))
+    wall = time.perf_counter() - start
+    return wall, puffs / steps
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=10.0, help="simulated seconds timed")
+    parser.add_argument("--seed", type=int, default=1)
+    args = parser.parse_args()
+    wall_100, puffs_100 = run(100, args.seconds, args.seed)
+    wall_1, puffs_1 = run(1, args.seconds, args.seed)
+    steps = int(round(args.seconds / DT))
+    print(json.dumps({
+        "pompy_agent_steps_per_s_100_agents": 100 * steps / wall_100,
+        "pompy_wall_s_per_simulated_s_1_agent": wall_1 / args.seconds,
+        "mean_puffs": (puffs_100 + puffs_1) / 2,
+        "simulated_s": args.seconds,
+    }, indent=2))
+
+
+if __name__ == "__main__":
+    main()

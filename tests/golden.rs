@@ -1,0 +1,188 @@
+//! The golden sensor trace and the expected per-tick results that the firmware checks under
+//! QEMU (`scripts/firmware.sh`).
+//!
+//! The test rebuilds the trace, runs navigator + follower + detector on it in `f32` and in
+//! Q16.16 fixed point, and compares the bytes with `tests/golden/*.bin`. Run it with
+//! `MOTHNAV_BLESS=1` to (re)write the files after an intended change of behaviour; a missing
+//! file is written too. The tick and the file format live in `firmware/src/golden.rs`, shared
+//! with the firmware so both sides run the same code.
+
+#[path = "../firmware/src/golden.rs"]
+#[allow(dead_code)]
+mod golden;
+
+use golden::{EXPECTED_LEN, HEADER_LEN, Pilot, SENSE_LEN, TRACE_MAGIC, Wire};
+use mothnav_navigator::{Command, EePhase, Fix, Phase, Scalar, Sense};
+use std::path::{Path, PathBuf};
+
+/// Ticks in the golden trace (5 s at 75 Hz: a wait, three patches, casts between them).
+const TICKS: usize = 375;
+/// Odor patches, as half-open tick ranges.
+const PATCHES: [(usize, usize); 5] = [(40, 55), (60, 64), (150, 175), (260, 262), (300, 330)];
+/// Ticks whose wind reading is a dropout (all three axes non-finite) or exactly zero.
+const DROPOUTS: [usize; 3] = [100, 101, 230];
+const ZERO_WIND: [usize; 2] = [200, 201];
+
+fn golden_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
+}
+
+/// The trace: a 0.25 m/s wind along +x with slow crosswind/vertical meanders and gusts, the
+/// odor patches above, two dropouts and a zero reading. Wind is stored in whole mm/s.
+fn trace() -> Vec<u8> {
+    let mut out = Vec::with_capacity(HEADER_LEN + TICKS * SENSE_LEN);
+    out.extend_from_slice(&TRACE_MAGIC);
+    out.extend_from_slice(&(TICKS as u32).to_le_bytes());
+    for i in 0..TICKS {
+        let t = i as f64 / 75.0;
+        let tau = std::f64::consts::TAU;
+        let wind = [
+            0.25 + 0.03 * (tau * 1.1 * t).sin(),
+            0.06 * (tau * 0.3 * t).sin(),
+            0.02 * (tau * 0.7 * t + 1.0).sin(),
+        ];
+        let odor = PATCHES.iter().any(|&(a, b)| (a..b).contains(&i));
+        out.push(u8::from(odor));
+        for w in wind {
+            let mm = if DROPOUTS.contains(&i) {
+                i16::MIN
+            } else if ZERO_WIND.contains(&i) {
+                0
+            } else {
+                (w * 1000.0).round() as i16
+            };
+            out.extend_from_slice(&mm.to_le_bytes());
+        }
+    }
+    out
+}
+
+/// One tick's outcome, decoded for the comparisons below.
+struct Outcome {
+    command: Command<f32>,
+    detected: EePhase,
+}
+
+/// Runs the golden pilot over the trace; returns the expected file and the decoded outcomes.
+fn run<S: Wire>(trace: &[u8]) -> (Vec<u8>, Vec<Outcome>) {
+    let n = golden::checked_len(trace, TRACE_MAGIC, SENSE_LEN).expect("well-formed trace");
+    let mut pilot = Pilot::<S>::golden().expect("golden constants are valid");
+    let mut file = Vec::with_capacity(HEADER_LEN + n * EXPECTED_LEN);
+    file.extend_from_slice(&S::MAGIC);
+    file.extend_from_slice(&(n as u32).to_le_bytes());
+    let mut outcomes = Vec::with_capacity(n);
+    for rec in trace[HEADER_LEN..].chunks_exact(SENSE_LEN) {
+        let sense: Sense<S> = golden::decode_sense(rec.try_into().unwrap());
+        let (command, detected) = pilot.tick(sense);
+        file.extend_from_slice(&golden::encode_outcome(&command, detected));
+        let v = command.velocity.to_f32();
+        outcomes.push(Outcome { command: Command { velocity: v, phase: command.phase }, detected });
+    }
+    (file, outcomes)
+}
+
+/// Compares `bytes` with the golden file `name`, or writes it when blessing or missing.
+fn check_or_bless(name: &str, bytes: &[u8]) {
+    let path = golden_dir().join(name);
+    if std::env::var_os("MOTHNAV_BLESS").is_some() || !path.exists() {
+        std::fs::create_dir_all(golden_dir()).unwrap();
+        std::fs::write(&path, bytes).unwrap();
+        eprintln!("wrote {}", path.display());
+        return;
+    }
+    let old = std::fs::read(&path).unwrap();
+    assert_eq!(old.len(), bytes.len(), "{name}: length changed; rerun with MOTHNAV_BLESS=1 if intended");
+    if let Some(i) = old.iter().zip(bytes).position(|(a, b)| a != b) {
+        let tick = i.saturating_sub(HEADER_LEN) / if name == "trace.bin" { SENSE_LEN } else { EXPECTED_LEN };
+        panic!("{name}: differs at byte {i} (tick {tick}); rerun with MOTHNAV_BLESS=1 if intended");
+    }
+}
+
+#[test]
+fn golden_files_match_host() {
+    let trace = trace();
+    check_or_bless("trace.bin", &trace);
+    check_or_bless("expected_f32.bin", &run::<f32>(&trace).0);
+    check_or_bless("expected_fix.bin", &run::<Fix>(&trace).0);
+}
+
+/// The navigator's phases on the trace follow from the odor pattern alone, worked out by hand
+/// for the crossing-time surge (hold = patch length, so Exploit lasts 2× the patch).
+#[test]
+fn golden_phases_follow_the_odor_pattern() {
+    let (_, out) = run::<f32>(&trace());
+    let phase_at = |i: usize| out[i].command.phase;
+    assert!((0..40).all(|i| phase_at(i) == Phase::Wait));
+    // Patch [40, 55): 15 ticks of odor, hold 15 ticks, but patch [60, 64) comes within the
+    // hold and restarts the count: 4 ticks of odor, hold 4 → Exploit up to tick 67.
+    assert!((40..68).all(|i| phase_at(i) == Phase::Exploit));
+    assert!((68..150).all(|i| phase_at(i) == Phase::Explore));
+    // Patch [150, 175): 25 + 25.
+    assert!((150..200).all(|i| phase_at(i) == Phase::Exploit));
+    assert_eq!(phase_at(200), Phase::Explore);
+    // Every command is finite and no faster than the preset's 0.4 m/s, dropouts included.
+    for o in &out {
+        let v = o.command.velocity;
+        assert!(v.is_finite() && v.norm() <= 0.4 + 1e-6, "{v:?}");
+    }
+}
+
+/// Fixed point against f32 on the golden trace: the navigator's phases are identical (they
+/// depend on the odor bits only); commands agree within 2·10⁻³ m/s (Q16.16 rounding of the
+/// wind's normalisation); the detector's labels differ on at most 2 % of the ticks, each
+/// difference within 2 ticks of a switch of the f32 detector (a threshold crossed a tick
+/// earlier or later).
+#[test]
+fn fixed_point_stays_within_documented_bound_of_f32() {
+    let trace = trace();
+    let (_, a) = run::<f32>(&trace);
+    let (_, b) = run::<Fix>(&trace);
+    let mut label_diffs = Vec::new();
+    for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+        assert_eq!(x.command.phase, y.command.phase, "tick {i}");
+        let dv = (x.command.velocity - y.command.velocity).norm();
+        assert!(dv <= 2e-3, "tick {i}: |Δv| = {dv}");
+        if x.detected != y.detected {
+            label_diffs.push(i);
+        }
+    }
+    assert!(label_diffs.len() * 50 <= a.len(), "labels differ at {label_diffs:?}");
+    for &i in &label_diffs {
+        let near_switch = (i.saturating_sub(2)..=(i + 2).min(a.len() - 1))
+            .any(|j| j > 0 && a[j].detected != a[j - 1].detected);
+        assert!(near_switch, "tick {i}: fixed-point label differs away from any switch");
+    }
+}
+
+/// DESIGN's bar: navigator + follower + detector state ≤ 256 bytes, in both scalars.
+#[test]
+fn pilot_state_fits_in_256_bytes() {
+    assert!(size_of::<Pilot<f32>>() <= 256, "{}", size_of::<Pilot<f32>>());
+    assert!(size_of::<Pilot<Fix>>() <= 256, "{}", size_of::<Pilot<Fix>>());
+}
+
+/// Sanity of the format helpers against hand-made bytes.
+#[test]
+fn format_helpers_decode_hand_made_records() {
+    let s: Sense<f32> = golden::decode_sense(&[1, 0xFA, 0x00, 0x00, 0x80, 0x18, 0xFC]);
+    assert!(s.odor);
+    assert_eq!(s.wind.x, 0.25); // 250 mm/s
+    assert!(s.wind.y.is_nan()); // i16::MIN = dropout
+    assert_eq!(s.wind.z, -1.0); // 0xFC18 = −1000 mm/s
+    let mut file = b"MNTR".to_vec();
+    file.extend_from_slice(&2u32.to_le_bytes());
+    file.extend_from_slice(&[0; 14]);
+    assert_eq!(golden::checked_len(&file, TRACE_MAGIC, SENSE_LEN), Some(2));
+    assert_eq!(golden::checked_len(&file[..20], TRACE_MAGIC, SENSE_LEN), None);
+    assert_eq!(golden::checked_len(&file, *b"MNF3", SENSE_LEN), None);
+    let cmd = Command { velocity: mothnav_navigator::Vec3::new(1.0f32, -2.0, 0.5), phase: Phase::Explore };
+    let rec = golden::encode_outcome(&cmd, EePhase::Exploit);
+    assert_eq!(rec[0..4], 1.0f32.to_bits().to_le_bytes());
+    assert_eq!(rec[4..8], [0x00, 0x00, 0x00, 0xC0]); // −2.0f32 = 0xC0000000
+    assert_eq!(rec[12], 2 | 4);
+    let fix = Command { velocity: mothnav_navigator::Vec3::new(Fix::ONE, -Fix::ONE, Fix::ZERO), phase: Phase::Wait };
+    let rec = golden::encode_outcome(&fix, EePhase::Explore);
+    assert_eq!(rec[0..4], [0x00, 0x00, 0x01, 0x00]); // 1.0 = 0x0001_0000
+    assert_eq!(rec[4..8], [0x00, 0x00, 0xFF, 0xFF]); // −1.0 = 0xFFFF_0000
+    assert_eq!(rec[12], 0);
+}
