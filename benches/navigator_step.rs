@@ -5,6 +5,8 @@
 //! ticks (Exploit and Explore, with cast legs turning), in a 0.25 m/s wind that meanders by a
 //! few degrees and drops out (NaN) now and then. Throughput is in ticks, so criterion's time per
 //! element is the time per tick.
+// `criterion_group!` expands to an undocumented `pub fn`.
+#![allow(missing_docs)]
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use mothnav_harness::rng::{Domain, stream};

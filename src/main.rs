@@ -18,12 +18,30 @@ struct Cli {
 enum Command {
     /// Print the default scenario as TOML.
     Defaults,
+    /// Fly simulated navigators in the wind tunnel; write tracks.csv, flights.csv, scenario.toml.
+    Simulate(commands::simulate::SimulateArgs),
+    /// MothPy's strategy competition: success % (95 % CI) and median T/τ per preset and meander.
+    Compete(commands::compete::CompeteArgs),
+    /// Label each sample of a tracks file as exploration or exploitation; write labels.csv, summary.json.
+    Segment(commands::segment::SegmentArgs),
+    /// Exploration rate (EER) against distance from the source; write eer.csv, flight_eer.csv, figures.
+    Eer(commands::eer::EerArgs),
+    /// The whole paper on defaults: simulate, segment, EER, ablation, competition; write report.md.
+    Study(commands::study::StudyArgs),
+    /// Fit the simulator's configurations to measured tracks; write fit.csv, Table 1 and 2, tests.
+    Fit(commands::fit::FitArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Defaults => commands::defaults(),
+        Command::Simulate(args) => commands::simulate::run(args),
+        Command::Compete(args) => commands::compete::run(args),
+        Command::Segment(args) => commands::segment::run(args),
+        Command::Eer(args) => commands::eer::run(args),
+        Command::Study(args) => commands::study::run(args),
+        Command::Fit(args) => commands::fit::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -76,7 +76,13 @@ fn run<S: Wire>(trace: &[u8]) -> (Vec<u8>, Vec<Outcome>) {
         let (command, detected) = pilot.tick(sense);
         file.extend_from_slice(&golden::encode_outcome(&command, detected));
         let v = command.velocity.to_f32();
-        outcomes.push(Outcome { command: Command { velocity: v, phase: command.phase }, detected });
+        outcomes.push(Outcome {
+            command: Command {
+                velocity: v,
+                phase: command.phase,
+            },
+            detected,
+        });
     }
     (file, outcomes)
 }
@@ -91,9 +97,18 @@ fn check_or_bless(name: &str, bytes: &[u8]) {
         return;
     }
     let old = std::fs::read(&path).unwrap();
-    assert_eq!(old.len(), bytes.len(), "{name}: length changed; rerun with MOTHNAV_BLESS=1 if intended");
+    assert_eq!(
+        old.len(),
+        bytes.len(),
+        "{name}: length changed; rerun with MOTHNAV_BLESS=1 if intended"
+    );
     if let Some(i) = old.iter().zip(bytes).position(|(a, b)| a != b) {
-        let tick = i.saturating_sub(HEADER_LEN) / if name == "trace.bin" { SENSE_LEN } else { EXPECTED_LEN };
+        let tick = i.saturating_sub(HEADER_LEN)
+            / if name == "trace.bin" {
+                SENSE_LEN
+            } else {
+                EXPECTED_LEN
+            };
         panic!("{name}: differs at byte {i} (tick {tick}); rerun with MOTHNAV_BLESS=1 if intended");
     }
 }
@@ -146,19 +161,33 @@ fn fixed_point_stays_within_documented_bound_of_f32() {
             label_diffs.push(i);
         }
     }
-    assert!(label_diffs.len() * 50 <= a.len(), "labels differ at {label_diffs:?}");
+    assert!(
+        label_diffs.len() * 50 <= a.len(),
+        "labels differ at {label_diffs:?}"
+    );
     for &i in &label_diffs {
         let near_switch = (i.saturating_sub(2)..=(i + 2).min(a.len() - 1))
             .any(|j| j > 0 && a[j].detected != a[j - 1].detected);
-        assert!(near_switch, "tick {i}: fixed-point label differs away from any switch");
+        assert!(
+            near_switch,
+            "tick {i}: fixed-point label differs away from any switch"
+        );
     }
 }
 
 /// DESIGN's bar: navigator + follower + detector state ≤ 256 bytes, in both scalars.
 #[test]
 fn pilot_state_fits_in_256_bytes() {
-    assert!(size_of::<Pilot<f32>>() <= 256, "{}", size_of::<Pilot<f32>>());
-    assert!(size_of::<Pilot<Fix>>() <= 256, "{}", size_of::<Pilot<Fix>>());
+    assert!(
+        size_of::<Pilot<f32>>() <= 256,
+        "{}",
+        size_of::<Pilot<f32>>()
+    );
+    assert!(
+        size_of::<Pilot<Fix>>() <= 256,
+        "{}",
+        size_of::<Pilot<Fix>>()
+    );
 }
 
 /// Sanity of the format helpers against hand-made bytes.
@@ -173,14 +202,23 @@ fn format_helpers_decode_hand_made_records() {
     file.extend_from_slice(&2u32.to_le_bytes());
     file.extend_from_slice(&[0; 14]);
     assert_eq!(golden::checked_len(&file, TRACE_MAGIC, SENSE_LEN), Some(2));
-    assert_eq!(golden::checked_len(&file[..20], TRACE_MAGIC, SENSE_LEN), None);
+    assert_eq!(
+        golden::checked_len(&file[..20], TRACE_MAGIC, SENSE_LEN),
+        None
+    );
     assert_eq!(golden::checked_len(&file, *b"MNF3", SENSE_LEN), None);
-    let cmd = Command { velocity: mothnav_navigator::Vec3::new(1.0f32, -2.0, 0.5), phase: Phase::Explore };
+    let cmd = Command {
+        velocity: mothnav_navigator::Vec3::new(1.0f32, -2.0, 0.5),
+        phase: Phase::Explore,
+    };
     let rec = golden::encode_outcome(&cmd, EePhase::Exploit);
     assert_eq!(rec[0..4], 1.0f32.to_bits().to_le_bytes());
     assert_eq!(rec[4..8], [0x00, 0x00, 0x00, 0xC0]); // −2.0f32 = 0xC0000000
     assert_eq!(rec[12], 2 | 4);
-    let fix = Command { velocity: mothnav_navigator::Vec3::new(Fix::ONE, -Fix::ONE, Fix::ZERO), phase: Phase::Wait };
+    let fix = Command {
+        velocity: mothnav_navigator::Vec3::new(Fix::ONE, -Fix::ONE, Fix::ZERO),
+        phase: Phase::Wait,
+    };
     let rec = golden::encode_outcome(&fix, EePhase::Explore);
     assert_eq!(rec[0..4], [0x00, 0x00, 0x01, 0x00]); // 1.0 = 0x0001_0000
     assert_eq!(rec[4..8], [0x00, 0x00, 0xFF, 0xFF]); // −1.0 = 0xFFFF_0000

@@ -40,16 +40,16 @@ fn replay() -> Result<(u32, u64), Failure> {
         return Err(Failure::BadFile);
     }
     let mut pilot = Pilot::<S>::golden().ok_or(Failure::BadFile)?;
-    let senses = TRACE.get(HEADER_LEN..).unwrap_or(&[]).chunks_exact(SENSE_LEN);
-    let expected = EXPECTED.get(HEADER_LEN..).unwrap_or(&[]).chunks_exact(EXPECTED_LEN);
+    let senses = TRACE
+        .get(HEADER_LEN..)
+        .unwrap_or(&[])
+        .chunks_exact(SENSE_LEN);
+    let expected = EXPECTED
+        .get(HEADER_LEN..)
+        .unwrap_or(&[])
+        .chunks_exact(EXPECTED_LEN);
     let mut counter = platform::Counter::start();
     let mut ticks = 0u32;
-    macro_rules! n10 { () => { cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop();cortex_m::asm::nop(); } }
-    macro_rules! n100 { () => { n10!();n10!();n10!();n10!();n10!();n10!();n10!();n10!();n10!();n10!(); } }
-    for _ in 0..40 { let m = counter.mark(); n100!();n100!();n100!();n100!();n100!();n100!();n100!();n100!();n100!();n100!(); counter.add_since(m); }
-    let mut buf = [0u8;20];
-    platform::write(b"calib 40x1000 nops: "); platform::write(decimal(counter.instructions(), &mut buf)); platform::write(b"\n");
-    let mut counter = platform::Counter::start();
     for (sense, want) in senses.zip(expected) {
         let sense = golden::decode_sense::<S>(sense.try_into().map_err(|_| Failure::BadFile)?);
         let mark = counter.mark();
@@ -64,7 +64,7 @@ fn replay() -> Result<(u32, u64), Failure> {
 }
 
 /// Formats `v` in decimal into the tail of `buf`; returns the digits.
-fn decimal(mut v: u64, buf: &mut [u8; 20]) -> &[u8] {
+fn decimal(mut v: u32, buf: &mut [u8; 10]) -> &[u8] {
     let mut i = buf.len();
     loop {
         i -= 1;
@@ -79,15 +79,20 @@ fn decimal(mut v: u64, buf: &mut [u8; 20]) -> &[u8] {
 
 /// Entry point, called by the platform's reset handler.
 fn main() -> ! {
-    let mut buf = [0u8; 20];
+    let mut buf = [0u8; 10];
     match replay() {
         Ok((ticks, instructions)) => {
             platform::write(b"target=");
             platform::write(platform::NAME.as_bytes());
             platform::write(b" steps=");
-            platform::write(decimal(u64::from(ticks), &mut buf));
-            // One decimal: 10·instructions/ticks, rounded.
-            let tenths = (instructions * 10 + u64::from(ticks) / 2) / u64::from(ticks.max(1));
+            platform::write(decimal(ticks, &mut buf));
+            // One decimal: 10·instructions/ticks, rounded, in u32 arithmetic (the golden run
+            // spends a few million instructions; u64 division would pull in a big routine).
+            let tenths = u32::try_from(instructions)
+                .unwrap_or(u32::MAX)
+                .saturating_mul(10)
+                .saturating_add(ticks / 2)
+                / ticks.max(1);
             platform::write(b" instructions_per_step=");
             platform::write(decimal(tenths / 10, &mut buf));
             platform::write(b".");
@@ -101,7 +106,7 @@ fn main() -> ! {
         }
         Err(Failure::Mismatch(tick)) => {
             platform::write(b"error: mismatch with the host's golden file at tick ");
-            platform::write(decimal(u64::from(tick), &mut buf));
+            platform::write(decimal(tick, &mut buf));
             platform::write(b"\n");
             platform::exit(false)
         }

@@ -22,11 +22,12 @@ mod imp {
     use cortex_m::peripheral::syst::SystClkSource;
     use cortex_m_semihosting::{debug, hio};
 
-    /// Core clock as QEMU models it, Hz.
+    /// Instructions per SysTick count, times two: 1 GHz (icount) over the core clock as QEMU
+    /// models it, 25 MHz (AN386) or 16 MHz (nRF51).
     #[cfg(not(mothnav_m0))]
-    const CORE_HZ: u64 = 25_000_000;
+    const TWICE_INSNS_PER_COUNT: u64 = 80;
     #[cfg(mothnav_m0)]
-    const CORE_HZ: u64 = 16_000_000;
+    const TWICE_INSNS_PER_COUNT: u64 = 125;
 
     #[cortex_m_rt::entry]
     fn reset() -> ! {
@@ -65,7 +66,7 @@ mod imp {
         }
         /// Instructions in the marked intervals (1 instruction = 1 ns of virtual time).
         pub fn instructions(&self) -> u64 {
-            self.counts * 1_000_000_000 / CORE_HZ
+            self.counts * TWICE_INSNS_PER_COUNT / 2
         }
     }
 
@@ -78,7 +79,11 @@ mod imp {
 
     /// Ends the QEMU run with exit status 0 (`ok`) or 1.
     pub fn exit(ok: bool) -> ! {
-        debug::exit(if ok { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
+        debug::exit(if ok {
+            debug::EXIT_SUCCESS
+        } else {
+            debug::EXIT_FAILURE
+        });
         loop {
             cortex_m::asm::wfi();
         }
@@ -103,7 +108,10 @@ mod imp {
     impl Counter {
         /// Measures the cost of an empty interval, to subtract it from every interval.
         pub fn start() -> Self {
-            let mut c = Self { instructions: 0, overhead: 0 };
+            let mut c = Self {
+                instructions: 0,
+                overhead: 0,
+            };
             let m = c.mark();
             c.add_since(m);
             c.overhead = c.instructions;
@@ -136,7 +144,11 @@ mod imp {
 
     /// Ends the QEMU run with exit status 0 (`ok`) or 1.
     pub fn exit(ok: bool) -> ! {
-        debug::exit(if ok { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
+        debug::exit(if ok {
+            debug::EXIT_SUCCESS
+        } else {
+            debug::EXIT_FAILURE
+        });
         loop {
             riscv::asm::wfi();
         }

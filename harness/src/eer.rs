@@ -23,12 +23,21 @@
 //! far − near EER, and Spearman's ρ between centre distance and the mean curve.
 
 use crate::condition::Condition;
+use crate::tracks::{Track, TrackError, parse_phase};
+use mothnav_navigator::Phase;
 use serde::Serialize;
+use std::collections::HashMap;
 use std::fmt;
 
-/// The one-line definition printed in every EER output.
-pub const DEFINITION: &str = "EER(d) = share of a flight's explore/exploit-labelled samples with |p| in [d-0.06 m, d+0.06 m] \
-labelled explore (wait samples excluded); mean and population std (ddof=0) over the flights with samples there";
+/// The one-line definition printed in every EER output, for the grid `cfg`.
+pub fn definition(cfg: &EerConfig) -> String {
+    format!(
+        "EER(d) = share of a flight's explore/exploit-labelled samples with |p| in [d-{h} m, d+{h} m] labelled explore \
+         (wait samples excluded), d every {s} m; mean and population std (ddof=0) over the flights with samples there",
+        h = cfg.half_width_m,
+        s = cfg.step_m
+    )
+}
 
 /// Where EER is evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -45,7 +54,12 @@ pub struct EerConfig {
 
 impl Default for EerConfig {
     fn default() -> Self {
-        Self { half_width_m: 0.06, step_m: 0.05, max_distance_m: 3.0, near_m: 0.6 }
+        Self {
+            half_width_m: 0.06,
+            step_m: 0.05,
+            max_distance_m: 3.0,
+            near_m: 0.6,
+        }
     }
 }
 
@@ -53,14 +67,23 @@ impl EerConfig {
     /// Checks that the grid is usable; the message names the offending field.
     pub fn validate(&self) -> Result<(), String> {
         let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("eer.{name} must be a positive finite number, got {v}")) }
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!(
+                    "eer.{name} must be a positive finite number, got {v}"
+                ))
+            }
         };
         positive("half_width_m", self.half_width_m)?;
         positive("step_m", self.step_m)?;
         positive("max_distance_m", self.max_distance_m)?;
         positive("near_m", self.near_m)?;
         if self.max_distance_m / self.step_m > 100_000.0 {
-            return Err(format!("eer.step_m = {} gives more than 100000 centres up to {} m", self.step_m, self.max_distance_m));
+            return Err(format!(
+                "eer.step_m = {} gives more than 100000 centres up to {} m",
+                self.step_m, self.max_distance_m
+            ));
         }
         Ok(())
     }
@@ -91,13 +114,22 @@ pub struct LabelledFlight {
 impl LabelledFlight {
     /// Builds a flight from positions and per-sample labels (`Some(true)` explore, `Some(false)`
     /// exploit, `None` wait/unlabelled, which is skipped).
-    pub fn new(flight: &str, condition: Condition, pos: &[[f64; 3]], explore: impl IntoIterator<Item = Option<bool>>) -> Self {
+    pub fn new(
+        flight: &str,
+        condition: Condition,
+        pos: &[[f64; 3]],
+        explore: impl IntoIterator<Item = Option<bool>>,
+    ) -> Self {
         let samples = pos
             .iter()
             .zip(explore)
-            .filter_map(|(p, e)| e.map(|e| ((p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt(), e)))
+            .filter_map(|(p, e)| e.map(|e| (norm(*p), e)))
             .collect();
-        Self { flight: flight.to_string(), condition, samples }
+        Self {
+            flight: flight.to_string(),
+            condition,
+            samples,
+        }
     }
 }
 
@@ -129,13 +161,23 @@ impl FlightProfile {
                 }
             }
         }
-        let eer = explore.iter().zip(&total).map(|(&e, &t)| (t > 0).then(|| f64::from(e) / f64::from(t))).collect();
+        let eer = explore
+            .iter()
+            .zip(&total)
+            .map(|(&e, &t)| (t > 0).then(|| f64::from(e) / f64::from(t)))
+            .collect();
         Self { eer }
     }
 
     /// Mean EER over the centres `j` with `keep(centre_j)` that the flight reaches.
     pub fn mean_where(&self, cfg: &EerConfig, keep: impl Fn(f64) -> bool) -> Option<f64> {
-        let values: Vec<f64> = self.eer.iter().enumerate().filter(|&(j, _)| keep(cfg.centre(j))).filter_map(|(_, v)| *v).collect();
+        let values: Vec<f64> = self
+            .eer
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| keep(cfg.centre(j)))
+            .filter_map(|(_, v)| *v)
+            .collect();
         mean(&values)
     }
 }
@@ -241,7 +283,9 @@ pub fn analyse(flights: &[LabelledFlight], cfg: &EerConfig) -> EerAnalysis {
     let mut curve = Vec::new();
     let mut conditions = Vec::new();
     for condition in Condition::ALL {
-        let members: Vec<usize> = (0..flights.len()).filter(|&i| flights[i].condition == condition).collect();
+        let members: Vec<usize> = (0..flights.len())
+            .filter(|&i| flights[i].condition == condition)
+            .collect();
         if members.is_empty() {
             continue;
         }
@@ -249,32 +293,53 @@ pub fn analyse(flights: &[LabelledFlight], cfg: &EerConfig) -> EerAnalysis {
         for j in 0..cfg.n_centres() {
             let values: Vec<f64> = members.iter().filter_map(|&i| profiles[i].eer[j]).collect();
             if let Some((m, s)) = mean_std(&values) {
-                curve.push(CurveRow { condition, distance_m: cfg.centre(j), eer_mean: m, eer_std: s, n_flights: values.len() });
+                curve.push(CurveRow {
+                    condition,
+                    distance_m: cfg.centre(j),
+                    eer_mean: m,
+                    eer_std: s,
+                    n_flights: values.len(),
+                });
             }
         }
         let rows = &curve[rows_before..];
-        let of = |get: fn(&FlightSummary) -> Option<f64>| -> Vec<f64> { members.iter().filter_map(|&i| get(&summaries[i])).collect() };
+        let of = |get: fn(&FlightSummary) -> Option<f64>| -> Vec<f64> {
+            members.iter().filter_map(|&i| get(&summaries[i])).collect()
+        };
         let means = of(|s| s.mean_eer);
         let nears = of(|s| s.near_eer);
         let fars = of(|s| s.far_eer);
-        let diffs: Vec<f64> = members.iter().filter_map(|&i| Some(summaries[i].far_eer? - summaries[i].near_eer?)).collect();
+        let diffs: Vec<f64> = members
+            .iter()
+            .filter_map(|&i| Some(summaries[i].far_eer? - summaries[i].near_eer?))
+            .collect();
         conditions.push(ConditionSummary {
             condition,
             n_flights: means.len(),
             mean_eer: mean_std(&means).unwrap_or((f64::NAN, f64::NAN)),
             near_eer: mean(&nears).map(|m| (m, nears.len())),
             far_eer: mean(&fars).map(|m| (m, fars.len())),
-            spearman_rho: spearman(&rows.iter().map(|r| r.distance_m).collect::<Vec<_>>(), &rows.iter().map(|r| r.eer_mean).collect::<Vec<_>>()),
+            spearman_rho: spearman(
+                &rows.iter().map(|r| r.distance_m).collect::<Vec<_>>(),
+                &rows.iter().map(|r| r.eer_mean).collect::<Vec<_>>(),
+            ),
             far_minus_near: mean(&diffs).map(|m| (m, diffs.len())),
             far_near_test: wilcoxon_signed_rank(&diffs),
         });
     }
 
     let by_condition = |c: Condition, get: fn(&FlightSummary) -> Option<f64>| -> Vec<f64> {
-        summaries.iter().filter(|s| s.condition == c).filter_map(get).collect()
+        summaries
+            .iter()
+            .filter(|s| s.condition == c)
+            .filter_map(get)
+            .collect()
     };
     let test = |get: fn(&FlightSummary) -> Option<f64>| {
-        mann_whitney_u(&by_condition(Condition::Undisturbed, get), &by_condition(Condition::Disturbed, get))
+        mann_whitney_u(
+            &by_condition(Condition::Undisturbed, get),
+            &by_condition(Condition::Disturbed, get),
+        )
     };
     EerAnalysis {
         config: *cfg,
@@ -286,32 +351,269 @@ pub fn analyse(flights: &[LabelledFlight], cfg: &EerConfig) -> EerAnalysis {
     }
 }
 
+/// One row of a labels file: the sample time and its label.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LabelRow {
+    /// Sample time, s.
+    pub t: f64,
+    /// `true` for explore, `false` for exploit (`wait` rows are dropped when read).
+    pub explore: bool,
+    /// 1-based line in the labels file, for error messages.
+    pub line: u64,
+}
+
+/// Reads a labels file `flight,t,phase` (phase `explore|exploit|wait`; other columns ignored;
+/// `#` comments) into per-flight rows in file order. Every problem names file, line and column.
+pub fn parse_labels_csv(
+    input: impl std::io::Read,
+    origin: &str,
+) -> Result<Vec<(String, Vec<LabelRow>)>, TrackError> {
+    let err = |line: Option<u64>, column: Option<&str>, message: String| TrackError {
+        origin: origin.to_string(),
+        line,
+        column: column.map(str::to_string),
+        message,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(input);
+    let header = reader
+        .headers()
+        .map_err(|e| err(Some(1), None, format!("cannot read the header: {e}")))?
+        .clone();
+    let header_line = reader.position().line().max(1);
+    let col = |name: &str| {
+        header.iter().position(|h| h == name).ok_or_else(|| {
+            err(
+                Some(header_line),
+                Some(name),
+                format!(
+                    "required column is missing (header has: {})",
+                    header.iter().collect::<Vec<_>>().join(",")
+                ),
+            )
+        })
+    };
+    let (c_flight, c_t, c_phase) = (col("flight")?, col("t")?, col("phase")?);
+    let mut flights: Vec<(String, Vec<LabelRow>)> = Vec::new();
+    let mut index: HashMap<String, usize> = HashMap::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| {
+            err(
+                e.position().map(|p| p.line()),
+                None,
+                format!("malformed CSV: {e}"),
+            )
+        })?;
+        let line = record.position().map_or(0, |p| p.line());
+        let field = |i: usize, name: &str| {
+            record
+                .get(i)
+                .ok_or_else(|| err(Some(line), Some(name), "value is missing".into()))
+        };
+        let flight = field(c_flight, "flight")?;
+        let text = field(c_t, "t")?;
+        let t: f64 = text
+            .parse()
+            .ok()
+            .filter(|t: &f64| t.is_finite())
+            .ok_or_else(|| {
+                err(
+                    Some(line),
+                    Some("t"),
+                    format!("`{text}` is not a finite number"),
+                )
+            })?;
+        let phase_text = field(c_phase, "phase")?;
+        let phase = parse_phase(phase_text).ok_or_else(|| {
+            err(
+                Some(line),
+                Some("phase"),
+                format!("`{phase_text}` is not a phase (expected explore, exploit or wait)"),
+            )
+        })?;
+        let slot = *index.entry(flight.to_string()).or_insert_with(|| {
+            flights.push((flight.to_string(), Vec::new()));
+            flights.len() - 1
+        });
+        let explore = match phase {
+            Phase::Explore => true,
+            Phase::Exploit => false,
+            Phase::Wait => continue,
+        };
+        flights[slot].1.push(LabelRow { t, explore, line });
+    }
+    if flights.is_empty() {
+        return Err(err(
+            None,
+            None,
+            "no labels: the file has a header but no rows".into(),
+        ));
+    }
+    Ok(flights)
+}
+
+/// Largest time difference, s, at which a label and a track sample are the same sample (both
+/// files are written to 0.1 ms; samples are 13 ms apart at 75 Hz).
+pub const JOIN_TOLERANCE_S: f64 = 1e-3;
+
+/// Joins per-flight labels to tracks on flight and time. Every label must match a sample of a
+/// track of the same flight (within [`JOIN_TOLERANCE_S`]), else the error names the label's line;
+/// track samples without a label (e.g. `wait`) are left out. The condition comes from the track,
+/// or `fallback` when the track has none (an error naming the flight if neither is known).
+pub fn join_labels(
+    tracks: &[Track],
+    tracks_origin: &str,
+    labels: &[(String, Vec<LabelRow>)],
+    origin: &str,
+    fallback: Option<Condition>,
+) -> Result<Vec<LabelledFlight>, TrackError> {
+    let by_name: HashMap<&str, &Track> = tracks.iter().map(|t| (t.flight.as_str(), t)).collect();
+    let err = |line: u64, column: &str, message: String| TrackError {
+        origin: origin.to_string(),
+        line: Some(line),
+        column: Some(column.into()),
+        message,
+    };
+    let mut out = Vec::with_capacity(labels.len());
+    for (flight, rows) in labels {
+        let Some(first) = rows.first() else { continue };
+        let track = by_name.get(flight.as_str()).ok_or_else(|| {
+            err(
+                first.line,
+                "flight",
+                format!("flight `{flight}` is not in the tracks file"),
+            )
+        })?;
+        let condition = condition_of(track, tracks_origin, fallback)?;
+        let mut samples = Vec::with_capacity(rows.len());
+        for row in rows {
+            // Nearest sample by time (track times strictly increase).
+            let k = track.t.partition_point(|&t| t < row.t);
+            let nearest = [k.checked_sub(1), (k < track.len()).then_some(k)]
+                .into_iter()
+                .flatten()
+                .min_by(|&a, &b| {
+                    (track.t[a] - row.t)
+                        .abs()
+                        .total_cmp(&(track.t[b] - row.t).abs())
+                });
+            match nearest {
+                Some(i) if (track.t[i] - row.t).abs() <= JOIN_TOLERANCE_S => {
+                    samples.push((norm(track.pos[i]), row.explore))
+                }
+                _ => {
+                    return Err(err(
+                        row.line,
+                        "t",
+                        format!("flight `{flight}` has no tracked sample at t = {} s", row.t),
+                    ));
+                }
+            }
+        }
+        out.push(LabelledFlight {
+            flight: flight.clone(),
+            condition,
+            samples,
+        });
+    }
+    Ok(out)
+}
+
+/// Flights from tracks that carry their own `phase` column (one file holding both).
+pub fn from_phased_tracks(
+    tracks: &[Track],
+    origin: &str,
+    fallback: Option<Condition>,
+) -> Result<Vec<LabelledFlight>, TrackError> {
+    tracks
+        .iter()
+        .map(|track| {
+            let phase = track.phase.as_ref().ok_or_else(|| TrackError {
+                origin: origin.to_string(),
+                line: None,
+                column: Some("phase".into()),
+                message: "the file has no phase column: give a labels file as well (mothnav eer LABELS.csv TRACKS.csv)".into(),
+            })?;
+            let explore = phase.iter().map(|p| match p {
+                Phase::Explore => Some(true),
+                Phase::Exploit => Some(false),
+                Phase::Wait => None,
+            });
+            Ok(LabelledFlight::new(&track.flight, condition_of(track, origin, fallback)?, &track.pos, explore))
+        })
+        .collect()
+}
+
+fn condition_of(
+    track: &Track,
+    origin: &str,
+    fallback: Option<Condition>,
+) -> Result<Condition, TrackError> {
+    track.condition.or(fallback).ok_or_else(|| TrackError {
+        origin: origin.to_string(),
+        line: None,
+        column: Some("condition".into()),
+        message: format!("flight `{}` has no condition (no `condition` column); pass --condition undisturbed|disturbed", track.flight),
+    })
+}
+
+fn norm(p: [f64; 3]) -> f64 {
+    (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt()
+}
+
 /// Writes `eer.csv`: the definition as a `#` comment line, then
 /// `condition,distance_m,eer_mean,eer_std,n_flights`.
-pub fn write_curve_csv(w: &mut dyn std::io::Write, rows: &[CurveRow]) -> std::io::Result<()> {
-    writeln!(w, "# {DEFINITION}")?;
+pub fn write_curve_csv(w: &mut dyn std::io::Write, a: &EerAnalysis) -> std::io::Result<()> {
+    writeln!(w, "# {}", definition(&a.config))?;
     writeln!(w, "condition,distance_m,eer_mean,eer_std,n_flights")?;
-    for r in rows {
-        writeln!(w, "{},{:.3},{:.6},{:.6},{}", r.condition, r.distance_m, r.eer_mean, r.eer_std, r.n_flights)?;
+    for r in &a.curve {
+        writeln!(
+            w,
+            "{},{:.3},{:.6},{:.6},{}",
+            r.condition, r.distance_m, r.eer_mean, r.eer_std, r.n_flights
+        )?;
     }
     Ok(())
 }
 
 /// Writes `flight_eer.csv`: `condition,flight,mean_eer,near_eer,far_eer,n_samples` (empty where
 /// the flight does not reach the range).
-pub fn write_flights_csv(w: &mut dyn std::io::Write, flights: &[FlightSummary]) -> std::io::Result<()> {
+pub fn write_flights_csv(
+    w: &mut dyn std::io::Write,
+    flights: &[FlightSummary],
+) -> std::io::Result<()> {
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
-    writeln!(w, "# per-flight mean of EER(d) over the annulus centres the flight reaches; near: centres < near_m, far: >= near_m")?;
+    writeln!(
+        w,
+        "# per-flight mean of EER(d) over the annulus centres the flight reaches; near: centres < near_m, far: >= near_m"
+    )?;
     writeln!(w, "condition,flight,mean_eer,near_eer,far_eer,n_samples")?;
     for f in flights {
-        writeln!(w, "{},{},{},{},{},{}", f.condition, f.flight, opt(f.mean_eer), opt(f.near_eer), opt(f.far_eer), f.n_samples)?;
+        writeln!(
+            w,
+            "{},{},{},{},{},{}",
+            f.condition,
+            f.flight,
+            opt(f.mean_eer),
+            opt(f.near_eer),
+            opt(f.far_eer),
+            f.n_samples
+        )?;
     }
     Ok(())
 }
 
 impl fmt::Display for TestResult {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "statistic {:.1}, z = {:.2}, p = {}", self.statistic, self.z, format_p(self.p))
+        write!(
+            f,
+            "statistic {:.1}, z = {:.2}, p = {}",
+            self.statistic,
+            self.z,
+            format_p(self.p)
+        )
     }
 }
 
@@ -386,7 +688,11 @@ pub fn mann_whitney_u(x: &[f64], y: &[f64]) -> Option<TestResult> {
     let u = u1.max(n1 * n2 - u1);
     let z = (u - mu - 0.5) / var.sqrt();
     // z ≥ −0.5/σ; a slightly negative z means no evidence at all, p clipped to 1 (as scipy).
-    Some(TestResult { statistic: u1, z, p: libm::erfc(z / std::f64::consts::SQRT_2).min(1.0) })
+    Some(TestResult {
+        statistic: u1,
+        z,
+        p: libm::erfc(z / std::f64::consts::SQRT_2).min(1.0),
+    })
 }
 
 /// Two-sided Wilcoxon signed-rank test that the differences `d` are centred on zero (normal
@@ -399,7 +705,12 @@ pub fn wilcoxon_signed_rank(d: &[f64]) -> Option<TestResult> {
     }
     let n = nonzero.len() as f64;
     let (ranks, ties) = average_ranks(&nonzero.iter().map(|v| v.abs()).collect::<Vec<_>>());
-    let w_plus: f64 = nonzero.iter().zip(&ranks).filter(|(v, _)| **v > 0.0).map(|(_, r)| r).sum();
+    let w_plus: f64 = nonzero
+        .iter()
+        .zip(&ranks)
+        .filter(|(v, _)| **v > 0.0)
+        .map(|(_, r)| r)
+        .sum();
     let w_minus = n * (n + 1.0) / 2.0 - w_plus;
     let t = w_plus.min(w_minus);
     let var = n * (n + 1.0) * (2.0 * n + 1.0) / 24.0 - ties / 48.0;
@@ -407,7 +718,11 @@ pub fn wilcoxon_signed_rank(d: &[f64]) -> Option<TestResult> {
         return None;
     }
     let z = (t - n * (n + 1.0) / 4.0) / var.sqrt();
-    Some(TestResult { statistic: t, z, p: two_sided_p(z) })
+    Some(TestResult {
+        statistic: t,
+        z,
+        p: two_sided_p(z),
+    })
 }
 
 /// Spearman's rank correlation (Pearson's r of average ranks); `None` for fewer than 3 points or
@@ -434,16 +749,25 @@ mod tests {
 
     /// Centres 0.1, 0.2, 0.3 m with ±0.06 m annuli.
     fn grid() -> EerConfig {
-        EerConfig { half_width_m: 0.06, step_m: 0.1, max_distance_m: 0.3, near_m: 0.25 }
+        EerConfig {
+            half_width_m: 0.06,
+            step_m: 0.1,
+            max_distance_m: 0.3,
+            near_m: 0.25,
+        }
     }
 
     fn flight(name: &str, condition: Condition, samples: &[(f64, Option<bool>)]) -> LabelledFlight {
         // Put the distances on different axes so |p| (not x) is what counts.
-        let pos: Vec<[f64; 3]> = samples.iter().enumerate().map(|(i, &(d, _))| match i % 3 {
-            0 => [d, 0.0, 0.0],
-            1 => [0.6 * d, 0.8 * d, 0.0],
-            _ => [0.0, 0.0, -d],
-        }).collect();
+        let pos: Vec<[f64; 3]> = samples
+            .iter()
+            .enumerate()
+            .map(|(i, &(d, _))| match i % 3 {
+                0 => [d, 0.0, 0.0],
+                1 => [0.6 * d, 0.8 * d, 0.0],
+                _ => [0.0, 0.0, -d],
+            })
+            .collect();
         LabelledFlight::new(name, condition, &pos, samples.iter().map(|s| s.1))
     }
 
@@ -452,9 +776,25 @@ mod tests {
         vec![
             // Annulus 0.1 m: 0.10 T, 0.12 F, 0.15 T → 2/3; 0.2 m: 0.15 T, 0.21 F → 1/2 (the wait
             // sample at 0.2 is left out); 0.3 m: 0.30 T, 0.35 T → 1.
-            flight("a", Condition::Undisturbed, &[(0.10, t), (0.12, f), (0.15, t), (0.2, None), (0.21, f), (0.30, t), (0.35, t)]),
+            flight(
+                "a",
+                Condition::Undisturbed,
+                &[
+                    (0.10, t),
+                    (0.12, f),
+                    (0.15, t),
+                    (0.2, None),
+                    (0.21, f),
+                    (0.30, t),
+                    (0.35, t),
+                ],
+            ),
             // Only annulus 0.2 m: 1/3.
-            flight("b", Condition::Undisturbed, &[(0.19, f), (0.20, f), (0.22, t)]),
+            flight(
+                "b",
+                Condition::Undisturbed,
+                &[(0.19, f), (0.20, f), (0.22, t)],
+            ),
             // Annulus 0.3 m: 0.27 F, 0.33 F → 0; beyond the grid 0.5 T is ignored.
             flight("c", Condition::Disturbed, &[(0.27, f), (0.33, f), (0.5, t)]),
         ]
@@ -472,21 +812,40 @@ mod tests {
         for (got, want) in p.eer.iter().zip(want) {
             assert!(close(got.unwrap(), want), "{:?}", p.eer);
         }
-        assert_eq!(FlightProfile::of(&fl[1], &grid()).eer, vec![None, Some(1.0 / 3.0), None]);
+        assert_eq!(
+            FlightProfile::of(&fl[1], &grid()).eer,
+            vec![None, Some(1.0 / 3.0), None]
+        );
         assert_eq!(fl[0].samples.len(), 6, "the wait sample is dropped");
     }
 
     #[test]
     fn curve_is_mean_and_population_std_over_flights_reaching_each_annulus() {
         let a = analyse(&hand_made(), &grid());
-        let u: Vec<&CurveRow> = a.curve.iter().filter(|r| r.condition == Condition::Undisturbed).collect();
+        let u: Vec<&CurveRow> = a
+            .curve
+            .iter()
+            .filter(|r| r.condition == Condition::Undisturbed)
+            .collect();
         assert_eq!(u.len(), 3);
         assert!(close(u[0].eer_mean, 2.0 / 3.0) && u[0].eer_std == 0.0 && u[0].n_flights == 1);
         // Flights a (1/2) and b (1/3): mean 5/12, population std 1/12.
-        assert!(close(u[1].eer_mean, 5.0 / 12.0) && close(u[1].eer_std, 1.0 / 12.0) && u[1].n_flights == 2);
+        assert!(
+            close(u[1].eer_mean, 5.0 / 12.0)
+                && close(u[1].eer_std, 1.0 / 12.0)
+                && u[1].n_flights == 2
+        );
         assert!(close(u[1].distance_m, 0.2));
-        let d: Vec<&CurveRow> = a.curve.iter().filter(|r| r.condition == Condition::Disturbed).collect();
-        assert_eq!(d.len(), 1, "centres no disturbed flight reaches are not reported");
+        let d: Vec<&CurveRow> = a
+            .curve
+            .iter()
+            .filter(|r| r.condition == Condition::Disturbed)
+            .collect();
+        assert_eq!(
+            d.len(),
+            1,
+            "centres no disturbed flight reaches are not reported"
+        );
         assert!(close(d[0].distance_m, 0.3) && d[0].eer_mean == 0.0 && d[0].n_flights == 1);
     }
 
@@ -501,7 +860,10 @@ mod tests {
         assert_eq!(a.flights[1].far_eer, None);
         let u = &a.conditions[0];
         assert_eq!(u.n_flights, 2);
-        assert!(close(u.mean_eer.0, ((2.0 / 3.0 + 0.5 + 1.0) / 3.0 + 1.0 / 3.0) / 2.0));
+        assert!(close(
+            u.mean_eer.0,
+            ((2.0 / 3.0 + 0.5 + 1.0) / 3.0 + 1.0 / 3.0) / 2.0
+        ));
         let (diff, n) = u.far_minus_near.unwrap();
         assert!(close(diff, 1.0 - 7.0 / 12.0) && n == 1);
     }
@@ -510,7 +872,10 @@ mod tests {
     fn grid_counts_centres_without_rounding_loss_and_validation_names_the_field() {
         assert_eq!(EerConfig::default().n_centres(), 60);
         assert_eq!(grid().n_centres(), 3);
-        let bad = EerConfig { step_m: 0.0, ..EerConfig::default() };
+        let bad = EerConfig {
+            step_m: 0.0,
+            ..EerConfig::default()
+        };
         assert!(bad.validate().unwrap_err().contains("eer.step_m"));
         assert!(EerConfig::default().validate().is_ok());
     }
@@ -535,7 +900,11 @@ mod tests {
         assert_eq!(w.statistic, 3.0);
         assert!((w.p - 0.020432513908788127).abs() < 1e-12, "{}", w.p);
         assert!(wilcoxon_signed_rank(&[0.0, 0.0]).is_none());
-        let rho = spearman(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0], &[0.3, 0.2, 0.5, 0.5, 0.9, 0.8]).unwrap();
+        let rho = spearman(
+            &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+            &[0.3, 0.2, 0.5, 0.5, 0.9, 0.8],
+        )
+        .unwrap();
         assert!((rho - 0.8696565534786727).abs() < 1e-12);
     }
 
@@ -543,11 +912,17 @@ mod tests {
     fn csv_has_the_documented_header_and_definition() {
         let a = analyse(&hand_made(), &grid());
         let mut out = Vec::new();
-        write_curve_csv(&mut out, &a.curve).unwrap();
+        write_curve_csv(&mut out, &a).unwrap();
         let text = String::from_utf8(out).unwrap();
         let mut lines = text.lines();
         assert!(lines.next().unwrap().starts_with("# EER(d) = share"));
-        assert_eq!(lines.next().unwrap(), "condition,distance_m,eer_mean,eer_std,n_flights");
-        assert_eq!(lines.nth(1).unwrap(), "undisturbed,0.200,0.416667,0.083333,2");
+        assert_eq!(
+            lines.next().unwrap(),
+            "condition,distance_m,eer_mean,eer_std,n_flights"
+        );
+        assert_eq!(
+            lines.nth(1).unwrap(),
+            "undisturbed,0.200,0.416667,0.083333,2"
+        );
     }
 }

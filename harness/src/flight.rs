@@ -2,11 +2,12 @@
 //!
 //! A flight starts at rest at the release point. Each tick `i` (time `tᵢ = i·dt`) the sensor
 //! reads the plume at the current position `pᵢ`, the navigator (in `f32`, as on a
-//! microcontroller) turns the reading into a desired velocity, the [`Follower`] limits the change
-//! of velocity to `a_max·dt`, giving `vᵢ`, and one track row `(tᵢ, pᵢ, vᵢ, phaseᵢ, odorᵢ)` is
-//! recorded. The flight then ends if `pᵢ` is within the capture radius of the source
-//! (`source`), outside the tunnel (`left`) or `tᵢ` has reached the time limit (`timeout`);
-//! otherwise the body moves, `pᵢ₊₁ = pᵢ + vᵢ·dt`.
+//! microcontroller) turns the reading into a desired velocity, and one track row
+//! `(tᵢ, pᵢ, vᵢ, phaseᵢ, odorᵢ)` is recorded: the body's state at `tᵢ` (`v₀ = 0`, at rest) and
+//! the navigator's phase and odor signal of that tick. The flight then ends if `pᵢ` is within
+//! the capture radius of the source (`source`), outside the tunnel (`left`) or `tᵢ` has reached
+//! the time limit (`timeout`); otherwise the [`Follower`] moves the velocity toward the command
+//! by at most `a_max·dt`, giving `vᵢ₊₁`, and the body moves, `pᵢ₊₁ = pᵢ + vᵢ₊₁·dt`.
 //!
 //! The summary follows MothPy (Golov et al. 2021, `bars.py::average_time_relative`): the
 //! *relative time* `T/τ` of a flight that reached the source is its flying time `T` (from the
@@ -63,18 +64,32 @@ impl Default for FlightConfig {
 impl FlightConfig {
     /// The navigator parameters in force: `navigator` if given, else the strategy's preset.
     pub fn navigator_config(&self) -> NavigatorConfig {
-        self.navigator.clone().unwrap_or_else(|| NavigatorConfig::preset(self.strategy))
+        self.navigator
+            .clone()
+            .unwrap_or_else(|| NavigatorConfig::preset(self.strategy))
     }
 
     /// Checks each value (errors name the key, e.g. `flight.capture_radius`), that the release
     /// point is inside `tunnel`, and the navigator parameters for time step `dt`.
     pub fn validate(&self, dt: f64, tunnel: &TunnelConfig) -> Result<(), ScenarioError> {
         if self.max_acceleration != f64::INFINITY {
-            check_range("flight.max_acceleration", self.max_acceleration, 1e-3, 1e4, "m/s²")?;
+            check_range(
+                "flight.max_acceleration",
+                self.max_acceleration,
+                1e-3,
+                1e4,
+                "m/s²",
+            )?;
         }
         check_range("flight.capture_radius", self.capture_radius, 1e-4, 1.0, "m")?;
         check_range("flight.time_limit", self.time_limit, dt, 3600.0, "s")?;
-        check_range("flight.flights_per_plume", self.flights_per_plume as f64, 1.0, 1e6, "")?;
+        check_range(
+            "flight.flights_per_plume",
+            self.flights_per_plume as f64,
+            1.0,
+            1e6,
+            "",
+        )?;
         for (axis, v) in ["x", "y", "z"].iter().zip(self.release) {
             check_range(&format!("flight.release.{axis}"), v, -100.0, 100.0, "m")?;
         }
@@ -84,10 +99,12 @@ impl FlightConfig {
                 message: format!("release point {:?} m is outside the tunnel", self.release),
             });
         }
-        self.navigator_config().validate(dt as f32).map_err(|e| ScenarioError::Invalid {
-            key: format!("flight.navigator.{}", e.parameter),
-            message: e.reason.into(),
-        })
+        self.navigator_config()
+            .validate(dt as f32)
+            .map_err(|e| ScenarioError::Invalid {
+                key: format!("flight.navigator.{}", e.parameter),
+                message: e.reason.into(),
+            })
     }
 }
 
@@ -111,6 +128,11 @@ impl Outcome {
             Outcome::Timeout => "timeout",
         }
     }
+}
+
+/// A navigator velocity in the harness' `f64`.
+fn to_f64(v: Vec3<f32>) -> [f64; 3] {
+    [f64::from(v.x), f64::from(v.y), f64::from(v.z)]
 }
 
 /// A finished flight: its track and summary.
@@ -173,11 +195,17 @@ impl Flight {
             key: format!("flight.navigator.{}", e.parameter),
             message: e.reason.into(),
         };
-        let navigator = Navigator::new(&nav_cfg, dt as f32, stream(seed, Domain::Navigator, index as u64))
-            .map_err(invalid)?;
-        let follower = Follower::new(cfg.max_acceleration as f32, dt as f32).map_err(|e| ScenarioError::Invalid {
-            key: "flight.max_acceleration".into(),
-            message: e.reason.into(),
+        let navigator = Navigator::new(
+            &nav_cfg,
+            dt as f32,
+            stream(seed, Domain::Navigator, index as u64),
+        )
+        .map_err(invalid)?;
+        let follower = Follower::new(cfg.max_acceleration as f32, dt as f32).map_err(|e| {
+            ScenarioError::Invalid {
+                key: "flight.max_acceleration".into(),
+                message: e.reason.into(),
+            }
         })?;
         let sensor = Sensor::new(&scenario.sensor, stream(seed, Domain::Sensor, index as u64));
         let capacity = ((cfg.time_limit / dt) as usize).min(1 << 16) + 1;
@@ -232,18 +260,23 @@ impl Flight {
         if self.planar {
             w[2] = 0.0;
         }
-        let sense = Sense { odor: reading.odor, wind: Vec3::new(w[0] as f32, w[1] as f32, w[2] as f32) };
+        let sense = Sense {
+            odor: reading.odor,
+            wind: Vec3::new(w[0] as f32, w[1] as f32, w[2] as f32),
+        };
         let command = self.navigator.step(sense);
         let mut desired = command.velocity;
         if self.planar {
             desired.z = 0.0;
         }
-        let v = self.follower.step(desired);
-        let vel = [f64::from(v.x), f64::from(v.y), f64::from(v.z)];
         if command.phase != Phase::Wait && self.takeoff.is_none() {
             self.takeoff = Some(self.tick);
         }
-        self.record(vel, command.phase, reading.odor);
+        self.record(
+            to_f64(self.follower.velocity()),
+            command.phase,
+            reading.odor,
+        );
 
         let [x, y, z] = self.pos;
         self.outcome = if (x * x + y * y + z * z).sqrt() <= self.capture_radius {
@@ -256,21 +289,26 @@ impl Flight {
             None
         };
         if self.outcome.is_none() {
+            let vel = to_f64(self.follower.step(desired));
             for (p, v) in self.pos.iter_mut().zip(vel) {
                 *p += v * self.dt;
             }
-            self.path_length += (vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]).sqrt() * self.dt;
+            self.path_length +=
+                (vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]).sqrt() * self.dt;
             self.tick += 1;
         }
         self.outcome
     }
 
+    /// Appends the row of tick `tick`: the body's state (`pos`, velocity `vel`) at that time and
+    /// the navigator's phase and odor signal of that tick.
     fn record(&mut self, vel: [f64; 3], phase: Phase, odor: bool) {
         let track = &mut self.track;
         track.t.push(self.tick as f64 * self.dt);
         track.pos.push(self.pos);
         // The three optional columns are always `Some` for a simulated track.
-        if let (Some(vs), Some(ps), Some(os)) = (&mut track.vel, &mut track.phase, &mut track.odor) {
+        if let (Some(vs), Some(ps), Some(os)) = (&mut track.vel, &mut track.phase, &mut track.odor)
+        {
             vs.push(vel);
             ps.push(phase);
             os.push(odor);
@@ -283,7 +321,13 @@ impl Flight {
         let duration_s = self.tick as f64 * self.dt;
         let relative_time = match (outcome, self.takeoff) {
             (Outcome::Source, Some(takeoff)) => {
-                let d: f64 = self.pos.iter().zip(self.release).map(|(p, r)| (p - r) * (p - r)).sum::<f64>().sqrt();
+                let d: f64 = self
+                    .pos
+                    .iter()
+                    .zip(self.release)
+                    .map(|(p, r)| (p - r) * (p - r))
+                    .sum::<f64>()
+                    .sqrt();
                 let tau = d / self.speed;
                 (tau > 0.0).then(|| (self.tick - takeoff) as f64 * self.dt / tau)
             }
@@ -298,5 +342,177 @@ impl Flight {
             path_length_m: self.path_length,
             relative_time,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sensor::SensorConfig;
+
+    const DT: f64 = 1.0 / 75.0;
+
+    /// Default scenario with an exact sensor (threshold 1) and instant acceleration.
+    fn scenario() -> Scenario {
+        let mut s = Scenario {
+            sensor: SensorConfig::exact(1.0),
+            ..Scenario::default()
+        };
+        s.flight.max_acceleration = f64::INFINITY;
+        s
+    }
+
+    fn flight(s: &Scenario, release: [f64; 3]) -> Flight {
+        Flight::new(s, Condition::Undisturbed, release, 5, 0).unwrap()
+    }
+
+    /// Flies in a uniform field (concentration `c`, wind `wind`) until the flight ends.
+    fn fly(mut f: Flight, c: f64, wind: [f64; 3]) -> FlightRecord {
+        while f.step(c, wind).is_none() {}
+        f.finish().unwrap()
+    }
+
+    #[test]
+    fn released_at_the_source_it_is_captured_at_tick_zero() {
+        let r = fly(flight(&scenario(), [0.03, 0.0, 0.0]), 0.0, [0.25, 0.0, 0.0]);
+        assert_eq!(r.outcome, Outcome::Source);
+        assert_eq!(
+            (r.track.len(), r.duration_s, r.path_length_m),
+            (1, 0.0, 0.0)
+        );
+        assert_eq!(r.track.pos[0], [0.03, 0.0, 0.0]);
+        assert_eq!(r.relative_time, None, "it never moved");
+    }
+
+    #[test]
+    fn a_straight_surge_matches_the_hand_computed_flight() {
+        // Odor everywhere, wind +x: the crossing-time surge flies straight upwind (−x) at
+        // 0.4 m/s from tick 0. x_k = 1 − 0.4·k/75 ≤ 0.05 first at k = ⌈0.95·75/0.4⌉ = 179.
+        let r = fly(flight(&scenario(), [1.0, 0.0, 0.0]), 10.0, [0.25, 0.0, 0.0]);
+        assert_eq!(r.outcome, Outcome::Source);
+        assert_eq!(r.track.len(), 180);
+        assert!((r.duration_s - 179.0 * DT).abs() < 1e-12);
+        assert!(
+            (r.path_length_m - 0.4 * 179.0 * DT).abs() < 1e-6,
+            "{}",
+            r.path_length_m
+        );
+        // T = 179 ticks of flying; τ = straight distance / speed = the same: T/τ = 1.
+        assert!((r.relative_time.unwrap() - 1.0).abs() < 1e-5);
+        let phases = r.track.phase.as_ref().unwrap();
+        assert!(phases.iter().all(|&p| p == Phase::Exploit));
+    }
+
+    #[test]
+    fn leaving_the_tunnel_ends_the_flight_at_the_first_sample_outside() {
+        // Wind toward −x: upwind is +x, out through the downstream end at x = 2.8.
+        let s = scenario();
+        let r = fly(flight(&s, [2.7, 0.0, 0.0]), 10.0, [-0.25, 0.0, 0.0]);
+        assert_eq!(r.outcome, Outcome::Left);
+        let n = r.track.len();
+        assert!(!s.tunnel.contains(r.track.pos[n - 1]));
+        assert!(r.track.pos[..n - 1].iter().all(|&p| s.tunnel.contains(p)));
+        // 0.1 m at 0.4 m/s: outside after ⌈0.1·75/0.4⌉ = 19 ticks (x = 2.8 + ε at k = 19).
+        assert_eq!(n, 20);
+    }
+
+    #[test]
+    fn without_odor_it_waits_until_the_time_limit() {
+        let mut s = scenario();
+        s.flight.time_limit = 1.0;
+        let r = fly(flight(&s, [2.0, 0.0, 0.0]), 0.0, [0.25, 0.0, 0.0]);
+        assert_eq!(r.outcome, Outcome::Timeout);
+        assert_eq!(r.track.len(), 76, "samples at t = 0, dt, …, 1 s");
+        assert!((r.duration_s - 1.0).abs() < 1e-12);
+        assert!(
+            r.track
+                .phase
+                .as_ref()
+                .unwrap()
+                .iter()
+                .all(|&p| p == Phase::Wait)
+        );
+        assert_eq!(r.path_length_m, 0.0, "liberzon hovers while waiting");
+    }
+
+    #[test]
+    fn bounded_acceleration_limits_every_velocity_change() {
+        let mut s = scenario();
+        s.flight.max_acceleration = 2.0;
+        let r = fly(flight(&s, [1.0, 0.0, 0.0]), 10.0, [0.25, 0.0, 0.0]);
+        let vel = r.track.vel.as_ref().unwrap();
+        let mut prev = [0.0; 3];
+        for v in vel {
+            let dv: f64 = v
+                .iter()
+                .zip(prev)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+                .sqrt();
+            assert!(dv <= 2.0 * DT + 1e-6, "{dv}");
+            prev = *v;
+        }
+        // From rest it reaches the top speed 0.4 m/s after 0.4 / (2·dt) = 15 ticks, not sooner.
+        assert_eq!(vel[0], [0.0; 3]);
+        assert!((vel[15][0] + 0.4).abs() < 1e-6, "{:?}", vel[15]);
+        assert!((vel[14][0] + 0.4 - 2.0 * DT).abs() < 1e-6, "{:?}", vel[14]);
+    }
+
+    #[test]
+    fn planar_flights_stay_at_the_release_height() {
+        let mut s = scenario();
+        s.flight.planar = true;
+        let r = fly(flight(&s, [1.0, 0.0, 0.1]), 10.0, [0.25, 0.05, 0.1]);
+        assert!(r.track.pos.iter().all(|p| p[2] == 0.1));
+    }
+
+    #[test]
+    fn validation_names_the_key() {
+        let s = Scenario::default();
+        let mut f = FlightConfig {
+            time_limit: 0.0,
+            ..FlightConfig::default()
+        };
+        let e = f.validate(s.dt, &s.tunnel).unwrap_err().to_string();
+        assert!(e.contains("flight.time_limit"), "{e}");
+        f = FlightConfig {
+            release: [9.0, 0.0, 0.0],
+            ..FlightConfig::default()
+        };
+        assert!(
+            f.validate(s.dt, &s.tunnel)
+                .unwrap_err()
+                .to_string()
+                .contains("flight.release")
+        );
+        let mut nav = NavigatorConfig::preset(Preset::Benelli);
+        nav.speed = -1.0;
+        f = FlightConfig {
+            navigator: Some(nav),
+            ..FlightConfig::default()
+        };
+        assert!(
+            f.validate(s.dt, &s.tunnel)
+                .unwrap_err()
+                .to_string()
+                .contains("flight.navigator.speed")
+        );
+        f = FlightConfig {
+            max_acceleration: f64::INFINITY,
+            ..FlightConfig::default()
+        };
+        assert!(f.validate(s.dt, &s.tunnel).is_ok());
+    }
+
+    #[test]
+    fn unbounded_acceleration_and_a_custom_navigator_round_trip_through_toml() {
+        let mut s = Scenario::default();
+        s.flight.max_acceleration = f64::INFINITY;
+        let mut nav = NavigatorConfig::preset(Preset::CardeFinalSweeps);
+        nav.vertical_ratio = 0.0;
+        s.flight.navigator = Some(nav);
+        let text = s.to_toml_string();
+        assert!(text.contains("max_acceleration = inf"), "{text}");
+        assert_eq!(Scenario::from_toml_str(&text, "s.toml").unwrap(), s);
     }
 }

@@ -50,6 +50,10 @@ impl Plume {
         );
         let index = PuffIndex::new(&tunnel);
         let warmup_ticks = (scenario.puffs.warmup / dt).round() as i64;
+        let wake = wake.map(|mut w| {
+            w.set_time(-(warmup_ticks as f64) * dt);
+            w
+        });
         let mut plume = Self {
             dt,
             tick: -warmup_ticks,
@@ -71,9 +75,13 @@ impl Plume {
         let t = self.time();
         let (wind, wake) = (&self.wind, self.wake.as_ref());
         self.puffs
-            .step(t, &self.tunnel, |p| local_wind(wind, wake, p, t));
+            .step(t, &self.tunnel, |p| local_wind(wind, wake, p));
         self.wind.step();
         self.tick += 1;
+        let t = self.time();
+        if let Some(w) = &mut self.wake {
+            w.set_time(t);
+        }
         self.index.rebuild(&self.puffs, self.mass);
     }
 
@@ -84,7 +92,7 @@ impl Plume {
 
     /// Local wind at `p` (mean + meander + wake), m/s; zero inside the cylinder.
     pub fn wind_at(&self, p: [f64; 3]) -> [f64; 3] {
-        local_wind(&self.wind, self.wake.as_ref(), p, self.time())
+        local_wind(&self.wind, self.wake.as_ref(), p)
     }
 
     /// Odour concentration at `p`, mass/m³.
@@ -139,14 +147,122 @@ impl Plume {
 }
 
 /// Mean + meander wind plus the wake's perturbation, zero inside the cylinder.
-fn local_wind(wind: &WindField, wake: Option<&Wake>, p: [f64; 3], t: f64) -> [f64; 3] {
+fn local_wind(wind: &WindField, wake: Option<&Wake>, p: [f64; 3]) -> [f64; 3] {
     let base = wind.velocity_at(p);
     match wake {
         None => base,
         Some(w) if w.inside_cylinder(p) => [0.0; 3],
         Some(w) => {
-            let d = w.perturbation(p, t);
+            let d = w.perturbation(p);
             [base[0] + d[0], base[1] + d[1], base[2] + d[2]]
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn short_warmup() -> Scenario {
+        let mut s = Scenario::default();
+        s.puffs.warmup = 4.0;
+        s
+    }
+
+    #[test]
+    fn the_same_seed_gives_the_same_plume_and_others_differ() {
+        let s = short_warmup();
+        let run = |seed, realisation| {
+            let mut p = Plume::new(&s, Condition::Disturbed, seed, realisation);
+            for _ in 0..50 {
+                p.step();
+            }
+            (
+                p.concentration_slice(0.0, 30, 10),
+                p.wind_at([1.0, 0.1, 0.0]),
+                p.puff_count(),
+            )
+        };
+        let a = run(1, 0);
+        assert_eq!(a, run(1, 0));
+        assert!(a.0.iter().any(|&c| c > 0.0));
+        assert_ne!(a.0, run(1, 1).0);
+        assert_ne!(a.0, run(2, 0).0);
+    }
+
+    #[test]
+    fn warm_up_fills_the_tunnel_and_the_clock_starts_at_zero() {
+        let p = Plume::new(&Scenario::default(), Condition::Undisturbed, 3, 0);
+        assert_eq!(p.time(), 0.0);
+        // 15 s of release at 20/s, puffs crossing 2.8 m at 0.25 m/s live ≈ 11 s: ≈ 220 puffs.
+        assert!((180..270).contains(&p.puff_count()), "{}", p.puff_count());
+        let furthest = (0..p.puff_count())
+            .map(|i| p.puffs().position(i)[0])
+            .fold(0.0, f64::max);
+        assert!(furthest > 2.5, "{furthest}");
+    }
+
+    #[test]
+    fn puffs_travel_at_the_mean_wind_through_the_meander() {
+        // A puff's age is (r² − r₀²)/g; its x is U·age on average (meander is zero-mean).
+        let s = Scenario::default();
+        let mut p = Plume::new(&s, Condition::Undisturbed, 4, 0);
+        let (mut sum, mut n) = (0.0, 0usize);
+        for _ in 0..400 {
+            p.step();
+            let puffs = p.puffs();
+            for i in 0..puffs.len() {
+                let age = (puffs.radius_sq(i) - s.puffs.initial_radius_sq) / s.puffs.growth_rate;
+                // Skip puffs near the exit, where leaving biases the survivors.
+                if (1.0..8.0).contains(&age) {
+                    sum += puffs.position(i)[0] / age;
+                    n += 1;
+                }
+            }
+        }
+        let speed = sum / n as f64;
+        assert!((speed / s.wind.speed - 1.0).abs() < 0.03, "{speed}");
+    }
+
+    #[test]
+    fn the_slice_is_row_major_with_y_outer_at_cell_centres() {
+        let p = Plume::new(&short_warmup(), Condition::Undisturbed, 5, 0);
+        let (nx, ny) = (12, 5);
+        let slice = p.concentration_slice(0.0, nx, ny);
+        assert_eq!(slice.len(), nx * ny);
+        for (i, j) in [(0, 0), (3, 2), (11, 4)] {
+            let at = [
+                -0.2 + (i as f64 + 0.5) * 0.25,
+                -0.5 + (j as f64 + 0.5) * 0.2,
+                0.0,
+            ];
+            assert_eq!(slice[j * nx + i], p.concentration_at(at));
+        }
+        let mut out = vec![0.0; 2];
+        p.concentrations(&[[0.5, 0.0, 0.0], [1.0, 0.02, 0.0]], &mut out);
+        assert_eq!(
+            out,
+            [
+                p.concentration_at([0.5, 0.0, 0.0]),
+                p.concentration_at([1.0, 0.02, 0.0])
+            ]
+        );
+    }
+
+    #[test]
+    fn the_disturbed_flow_stops_inside_the_cylinder_and_oscillates_at_the_source() {
+        let s = short_warmup();
+        let mut dist = Plume::new(&s, Condition::Disturbed, 6, 0);
+        let calm = Plume::new(&s, Condition::Undisturbed, 6, 0);
+        assert_eq!(dist.wind_at([-0.2, 0.0, 0.0]), [0.0; 3]);
+        assert!(calm.wind_at([-0.2, 0.0, 0.0])[0] > 0.2);
+        // Crosswind at the source: a few % of U undisturbed, tens of % behind the cylinder.
+        let mut v = Vec::new();
+        for _ in 0..300 {
+            dist.step();
+            v.push(dist.wind_at([0.0; 3])[1]);
+        }
+        let rms = (v.iter().map(|v| v * v).sum::<f64>() / v.len() as f64).sqrt();
+        assert!(rms > 0.1 * s.wind.speed, "{rms}");
     }
 }

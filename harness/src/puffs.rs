@@ -103,7 +103,8 @@ impl PuffConfig {
 /// Concentration at squared distance `d2` from the centre of a puff of mass `mass` and squared
 /// radius `r2`: `M / (2π r²)^{3/2} · e^{−d²/(2r²)}`.
 pub fn puff_concentration(mass: f64, r2: f64, d2: f64) -> f64 {
-    mass / (2.0 * PI * r2).powf(1.5) * (-d2 / (2.0 * r2)).exp()
+    let variance = 2.0 * PI * r2;
+    mass / (variance * variance.sqrt()) * (-d2 / (2.0 * r2)).exp()
 }
 
 /// The puffs of one plume realisation, stored as columns.
@@ -176,25 +177,36 @@ impl Puffs {
         self.pulse_frequency <= 0.0 || (t * self.pulse_frequency).rem_euclid(1.0) < self.pulse_duty
     }
 
+    /// Releases the puffs due over the step from time `t` at the source; returns how many.
+    fn release(&mut self, t: f64) -> usize {
+        let on = self.source_on(t);
+        let Some(release) = self.release.as_ref().filter(|_| on) else {
+            return 0;
+        };
+        let count = release.sample(&mut self.rng) as usize;
+        let count = count.min(self.max_puffs.saturating_sub(self.len()));
+        for _ in 0..count {
+            self.x.push(0.0);
+            self.y.push(0.0);
+            self.z.push(0.0);
+            self.r2.push(self.initial_r2);
+        }
+        count
+    }
+
     /// Releases new puffs at the source, then moves every puff over one step from time `t` with
     /// the local `wind`, disperses and grows it, and drops those that left `tunnel`.
     pub fn step(&mut self, t: f64, tunnel: &TunnelConfig, wind: impl Fn([f64; 3]) -> [f64; 3]) {
-        let on = self.source_on(t);
-        if let Some(release) = self.release.as_ref().filter(|_| on) {
-            let count = release.sample(&mut self.rng) as usize;
-            let count = count.min(self.max_puffs.saturating_sub(self.len()));
-            for _ in 0..count {
-                self.x.push(0.0);
-                self.y.push(0.0);
-                self.z.push(0.0);
-                self.r2.push(self.initial_r2);
-            }
-        }
+        self.release(t);
         let (dt, std, growth) = (self.dt, self.step_std, self.growth * self.dt);
         let mut kept = 0;
         for i in 0..self.len() {
             let w = wind([self.x[i], self.y[i], self.z[i]]);
-            let xi: [f64; 3] = std::array::from_fn(|_| self.rng.sample(StandardNormal));
+            let xi: [f64; 3] = [
+                self.rng.sample(StandardNormal),
+                self.rng.sample(StandardNormal),
+                self.rng.sample(StandardNormal),
+            ];
             let p = [
                 self.x[i] + w[0] * dt + std * xi[0],
                 self.y[i] + w[1] * dt + std * xi[1],
@@ -231,6 +243,8 @@ pub struct PuffIndex {
     start: Vec<u32>,
     /// Cell of each puff, in the puffs' own order (scratch).
     cell_of: Vec<u32>,
+    /// Next free slot of each cell while sorting (scratch).
+    cursor: Vec<u32>,
     /// Sorted columns: centre, peak concentration, `−1/(2r²)`, squared cut-off distance.
     px: Vec<f64>,
     py: Vec<f64>,
@@ -255,6 +269,7 @@ impl PuffIndex {
             reach: 0.0,
             start: vec![0, 0],
             cell_of: Vec::new(),
+            cursor: Vec::new(),
             px: Vec::new(),
             py: Vec::new(),
             pz: Vec::new(),
@@ -283,9 +298,12 @@ impl PuffIndex {
             self.cell_of.push(c as u32);
             self.start[c + 1] += 1;
         }
-        for c in 0..cells {
-            self.start[c + 1] += self.start[c];
+        let mut total = 0;
+        for s in &mut self.start {
+            total += *s;
+            *s = total;
         }
+        self.cursor.clone_from(&self.start);
         for col in [
             &mut self.px,
             &mut self.py,
@@ -296,24 +314,19 @@ impl PuffIndex {
             col.resize(n, 0.0);
         }
         self.cut_sq.resize(n, 0.0);
-        // Place puffs cell by cell; `start[c]` walks forward and ends at the next cell's start,
-        // so shift it back afterwards.
         for i in 0..n {
             let c = self.cell_of[i] as usize;
-            let slot = self.start[c] as usize;
-            self.start[c] += 1;
+            let slot = self.cursor[c] as usize;
+            self.cursor[c] += 1;
             let r2 = puffs.r2[i];
+            let variance = 2.0 * PI * r2;
             self.px[slot] = puffs.x[i];
             self.py[slot] = puffs.y[i];
             self.pz[slot] = puffs.z[i];
-            self.peak[slot] = puff_concentration(mass, r2, 0.0);
+            self.peak[slot] = mass / (variance * variance.sqrt());
             self.neg_inv_2r2[slot] = -0.5 / r2;
             self.cut_sq[slot] = CUTOFF_RADII * CUTOFF_RADII * r2;
         }
-        for c in (1..=cells).rev() {
-            self.start[c] = self.start[c - 1];
-        }
-        self.start[0] = 0;
     }
 
     /// The cell holding `p` (clamped into the grid).
@@ -329,18 +342,20 @@ impl PuffIndex {
 
     /// Cell range along axis `a` that the reach around `p` overlaps, or `None` if outside.
     fn span(&self, p: [f64; 3], a: usize) -> Option<(usize, usize)> {
-        let lo = ((p[a] - self.reach - self.origin[a]) * self.inv_cell).floor();
-        let hi = ((p[a] + self.reach - self.origin[a]) * self.inv_cell).floor();
-        let top = (self.dims[a] - 1) as f64;
-        // Written so that a NaN coordinate yields `None`.
-        if hi >= 0.0 && lo <= top {
-            Some((lo.max(0.0) as usize, hi.min(top) as usize))
+        let lo = (p[a] - self.reach - self.origin[a]) * self.inv_cell;
+        let hi = (p[a] + self.reach - self.origin[a]) * self.inv_cell;
+        let top = self.dims[a] - 1;
+        // Written so that a NaN coordinate yields `None`; `as` truncates, which is the floor of
+        // the non-negative values it sees.
+        if hi >= 0.0 && lo < (top + 1) as f64 {
+            Some((lo.max(0.0) as usize, (hi as usize).min(top)))
         } else {
             None
         }
     }
 
     /// Concentration at `p`: the sum over puffs within their cut-off distance of `p`.
+    #[inline]
     pub fn concentration(&self, p: [f64; 3]) -> f64 {
         let (Some((i0, i1)), Some((j0, j1)), Some((k0, k1))) =
             (self.span(p, 0), self.span(p, 1), self.span(p, 2))
@@ -366,5 +381,214 @@ impl PuffIndex {
             }
         }
         sum
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{Domain, stream};
+
+    /// A big tunnel nothing leaves.
+    fn open_space() -> TunnelConfig {
+        TunnelConfig {
+            x_min: -50.0,
+            x_max: 50.0,
+            y_min: -50.0,
+            y_max: 50.0,
+            z_min: -50.0,
+            z_max: 50.0,
+        }
+    }
+
+    fn silent(cfg: &PuffConfig, dt: f64, seed: u64) -> Puffs {
+        let mut p = Puffs::new(
+            &PuffConfig {
+                release_rate: 0.0,
+                ..cfg.clone()
+            },
+            dt,
+            stream(seed, Domain::Puffs, 0),
+        );
+        p.release = None;
+        p
+    }
+
+    fn inject(p: &mut Puffs, n: usize, r2: f64) {
+        for _ in 0..n {
+            p.x.push(0.0);
+            p.y.push(0.0);
+            p.z.push(0.0);
+            p.r2.push(r2);
+        }
+    }
+
+    fn mean_var(v: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
+        let n = v.clone().count() as f64;
+        let mean = v.clone().sum::<f64>() / n;
+        (
+            mean,
+            v.map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0),
+        )
+    }
+
+    #[test]
+    fn a_puff_integrates_to_its_mass() {
+        // Midpoint rule over ±7 radii, 70 cells per axis: the Gaussian's quadrature error is
+        // spectrally small and the truncated tails are below 1e-10.
+        let (mass, r2): (f64, f64) = (2.5, 0.0004);
+        let (half, n) = (7.0 * r2.sqrt(), 70);
+        let h = 2.0 * half / n as f64;
+        let mut total = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                for k in 0..n {
+                    let c = |m: usize| -half + (m as f64 + 0.5) * h;
+                    total += puff_concentration(mass, r2, c(i) * c(i) + c(j) * c(j) + c(k) * c(k));
+                }
+            }
+        }
+        total *= h * h * h;
+        assert!((total / mass - 1.0).abs() < 1e-9, "{total}");
+    }
+
+    #[test]
+    fn puffs_drift_at_the_wind_speed_and_spread_as_two_k_t_for_any_dt() {
+        // 4000 puffs, 8 s in a uniform 0.25 m/s wind, K = 3e-4 m²/s: mean x = U·t = 2 m within
+        // 4 standard errors, variance per axis 2Kt = 4.8e-3 m² within 4·√(2/n) ≈ 9 %.
+        let cfg = PuffConfig::default();
+        let (k, t, n, u) = (cfg.diffusivity, 8.0, 4000, 0.25);
+        for dt in [0.005, 0.04] {
+            let mut p = silent(&cfg, dt, 11);
+            inject(&mut p, n, cfg.initial_radius_sq);
+            for _ in 0..(t / dt).round() as usize {
+                p.step(0.0, &open_space(), |_| [u, 0.0, 0.0]);
+            }
+            let want = 2.0 * k * t;
+            let (mx, vx) = mean_var(p.x.iter().copied());
+            assert!(
+                (mx - u * t).abs() < 4.0 * (want / n as f64).sqrt(),
+                "dt {dt}: mean x {mx}"
+            );
+            for (axis, v) in [
+                ("x", vx),
+                ("y", mean_var(p.y.iter().copied()).1),
+                ("z", mean_var(p.z.iter().copied()).1),
+            ] {
+                assert!(
+                    (v / want - 1.0).abs() < 0.09,
+                    "dt {dt}: var {axis} {v} vs {want}"
+                );
+            }
+            // The squared radius grew linearly.
+            assert!((p.r2[0] - (cfg.initial_radius_sq + cfg.growth_rate * t)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn release_is_poisson_at_the_configured_rate_and_pulses() {
+        let dt = 0.01;
+        let count = |cfg: &PuffConfig, seconds: f64| {
+            let mut p = Puffs::new(cfg, dt, stream(5, Domain::Puffs, 0));
+            (0..(seconds / dt) as usize)
+                .map(|i| p.release(i as f64 * dt))
+                .sum::<usize>() as f64
+        };
+        // 20 puffs/s for 500 s: 10 000 ± 100 (Poisson), checked at 4 sd.
+        let steady = PuffConfig {
+            release_rate: 20.0,
+            max_puffs: 1_000_000,
+            ..PuffConfig::default()
+        };
+        assert!((count(&steady, 500.0) - 10_000.0).abs() < 400.0);
+        // Pulsing at 1 Hz with duty 0.25 keeps the mean rate...
+        let pulsed = PuffConfig {
+            pulse_frequency: 1.0,
+            pulse_duty: 0.25,
+            ..steady.clone()
+        };
+        assert!((count(&pulsed, 500.0) - 10_000.0).abs() < 400.0);
+        // ...and releases nothing in the off phase, [0.25, 1) s of each period.
+        let mut p = Puffs::new(&pulsed, dt, stream(6, Domain::Puffs, 0));
+        for i in 0..2000 {
+            let t = i as f64 * dt;
+            let released = p.release(t);
+            if (0.26..0.99).contains(&t.rem_euclid(1.0)) {
+                assert_eq!(released, 0, "released at t = {t}");
+            }
+        }
+        // The cap holds.
+        let capped = PuffConfig {
+            max_puffs: 7,
+            ..steady
+        };
+        let mut p = Puffs::new(&capped, dt, stream(7, Domain::Puffs, 0));
+        for i in 0..1000 {
+            p.step(i as f64 * dt, &open_space(), |_| [0.0; 3]);
+        }
+        assert_eq!(p.len(), 7);
+    }
+
+    #[test]
+    fn puffs_leaving_the_tunnel_are_dropped() {
+        let cfg = PuffConfig::default();
+        let mut p = silent(&cfg, 0.01, 3);
+        inject(&mut p, 50, 1e-4);
+        let tunnel = TunnelConfig::default();
+        // 1 m/s upwind: the upstream wall at x = −0.2 is crossed after 20 steps.
+        for _ in 0..19 {
+            p.step(0.0, &tunnel, |_| [-1.0, 0.0, 0.0]);
+        }
+        assert!(p.len() > 40);
+        for _ in 0..10 {
+            p.step(0.0, &tunnel, |_| [-1.0, 0.0, 0.0]);
+        }
+        assert!(p.is_empty());
+    }
+
+    #[test]
+    fn the_index_query_equals_the_brute_force_sum_within_the_cutoff_bound() {
+        // Puffs of many sizes scattered over the tunnel, some in clusters.
+        let tunnel = TunnelConfig::default();
+        let cfg = PuffConfig::default();
+        let mut p = silent(&cfg, 0.01, 9);
+        let mut rng = stream(9, Domain::Stats, 0);
+        for i in 0..600 {
+            let u: [f64; 4] = std::array::from_fn(|_| rng.random::<f64>());
+            let cluster = if i % 3 == 0 { 0.05 } else { 1.0 };
+            p.x.push(-0.2 + 3.0 * u[0]);
+            p.y.push(cluster * (u[1] - 0.5));
+            p.z.push(cluster * (u[2] - 0.5));
+            p.r2.push(1e-4 + 2e-3 * u[3] * u[3]);
+        }
+        let mass = 1.7;
+        let mut index = PuffIndex::new(&tunnel);
+        index.rebuild(&p, mass);
+        let neglected_bound: f64 = (0..p.len())
+            .map(|i| puff_concentration(mass, p.r2[i], 0.0))
+            .sum::<f64>()
+            * (-12.5f64).exp();
+        let mut worst: f64 = 0.0;
+        for _ in 0..2000 {
+            let u: [f64; 3] = std::array::from_fn(|_| rng.random::<f64>());
+            // Points inside the tunnel and a margin outside it.
+            let q = [-0.4 + 3.4 * u[0], -0.6 + 1.2 * u[1], -0.6 + 1.2 * u[2]];
+            let brute: f64 = (0..p.len())
+                .map(|i| {
+                    let d = [q[0] - p.x[i], q[1] - p.y[i], q[2] - p.z[i]];
+                    puff_concentration(mass, p.r2[i], d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+                })
+                .sum();
+            let fast = index.concentration(q);
+            assert!(fast <= brute * (1.0 + 1e-12) + 1e-300);
+            worst = worst.max(brute - fast);
+        }
+        assert!(worst <= neglected_bound, "{worst} > {neglected_bound}");
+        // Far from every puff, exactly zero; and an empty index answers zero.
+        assert_eq!(index.concentration([10.0, 0.0, 0.0]), 0.0);
+        assert_eq!(index.concentration([f64::NAN, 0.0, 0.0]), 0.0);
+        let mut empty = PuffIndex::new(&tunnel);
+        empty.rebuild(&silent(&cfg, 0.01, 1), mass);
+        assert_eq!(empty.concentration([0.0; 3]), 0.0);
     }
 }

@@ -25,7 +25,14 @@ pub fn simulate(
     seed: u64,
     progress: Option<&ProgressBar>,
 ) -> Result<Vec<FlightRecord>, ScenarioError> {
-    simulate_from(scenario, condition, scenario.flight.release, flights, seed, progress)
+    simulate_from(
+        scenario,
+        condition,
+        scenario.flight.release,
+        flights,
+        seed,
+        progress,
+    )
 }
 
 /// As [`simulate`], but every flight starts at rest at `release` (m, source-centred frame),
@@ -52,7 +59,15 @@ pub fn simulate_from(
         .map(|g| {
             let first = g * per_plume;
             let last = (first + per_plume).min(flights);
-            fly_group(scenario, condition, release, seed, g as u64, first..last, progress)
+            fly_group(
+                scenario,
+                condition,
+                release,
+                seed,
+                g as u64,
+                first..last,
+                progress,
+            )
         })
         .collect();
     let mut records = Vec::with_capacity(flights);
@@ -78,44 +93,190 @@ fn fly_group(
     indices: std::ops::Range<usize>,
     progress: Option<&ProgressBar>,
 ) -> Result<Vec<FlightRecord>, ScenarioError> {
-    let mut flights: Vec<Flight> =
-        indices.map(|i| Flight::new(scenario, condition, release, seed, i)).collect::<Result<_, _>>()?;
+    let mut flights: Vec<Flight> = indices
+        .map(|i| Flight::new(scenario, condition, release, seed, i))
+        .collect::<Result<_, _>>()?;
     let mut plume = Plume::new(scenario, condition, seed, realisation);
-    // Indices (into `flights`) of those still flying, and their positions and concentrations.
-    let mut active: Vec<usize> = (0..flights.len()).collect();
-    let mut points = Vec::with_capacity(flights.len());
-    let mut conc = Vec::with_capacity(flights.len());
-    while !active.is_empty() {
+    fly_together(&mut plume, &mut flights, u64::MAX, progress);
+    // Every flight has an outcome here, so `finish` returns `Some` for each.
+    Ok(flights.into_iter().filter_map(Flight::finish).collect())
+}
+
+/// Steps `flights` together in `plume` — one batch concentration query for all flights still
+/// flying, one flight step each, then one plume step — until every flight has ended or `ticks`
+/// ticks have passed. Returns the number of flight steps taken. `progress` advances by one per
+/// flight that ends.
+pub fn fly_together(
+    plume: &mut Plume,
+    flights: &mut [Flight],
+    ticks: u64,
+    progress: Option<&ProgressBar>,
+) -> u64 {
+    // Indices of the flights still flying, and their positions and concentrations.
+    let mut active: Vec<usize> = (0..flights.len())
+        .filter(|&k| flights[k].outcome().is_none())
+        .collect();
+    let mut points = Vec::with_capacity(active.len());
+    let mut conc = Vec::with_capacity(active.len());
+    let mut steps = 0;
+    for _ in 0..ticks {
+        if active.is_empty() {
+            break;
+        }
         points.clear();
         points.extend(active.iter().map(|&k| flights[k].position()));
         conc.resize(points.len(), 0.0);
         plume.concentrations(&points, &mut conc);
         for (&k, (&p, &c)) in active.iter().zip(points.iter().zip(&conc)) {
-            if flights[k].step(c, plume.wind_at(p)).is_some() {
-                if let Some(bar) = progress {
-                    bar.inc(1);
-                }
+            let ended = flights[k].step(c, plume.wind_at(p)).is_some();
+            if let (true, Some(bar)) = (ended, progress) {
+                bar.inc(1);
             }
         }
+        steps += active.len() as u64;
         active.retain(|&k| flights[k].outcome().is_none());
-        if !active.is_empty() {
-            plume.step();
-        }
+        plume.step();
     }
-    // Every flight has an outcome here, so `finish` returns `Some` for each.
-    Ok(flights.into_iter().filter_map(Flight::finish).collect())
+    steps
 }
 
 /// Writes the per-flight summaries as CSV: `flight,outcome,duration_s,path_length_m,
 /// relative_time` (`relative_time` empty when undefined, i.e. the source was not reached).
-pub fn write_flights_csv(w: &mut dyn std::io::Write, records: &[FlightRecord]) -> std::io::Result<()> {
+pub fn write_flights_csv(
+    w: &mut dyn std::io::Write,
+    records: &[FlightRecord],
+) -> std::io::Result<()> {
     writeln!(w, "flight,outcome,duration_s,path_length_m,relative_time")?;
     for r in records {
-        write!(w, "{},{},{:.4},{:.5},", r.track.flight, r.outcome.as_str(), r.duration_s, r.path_length_m)?;
+        write!(
+            w,
+            "{},{},{:.4},{:.5},",
+            r.track.flight,
+            r.outcome.as_str(),
+            r.duration_s,
+            r.path_length_m
+        )?;
         match r.relative_time {
             Some(rt) => writeln!(w, "{rt:.4}")?,
             None => writeln!(w)?,
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flight::Outcome;
+    use crate::sensor::SensorConfig;
+    use crate::tracks::write_tracks_csv;
+
+    /// A scenario with short flights, small plume groups and a noiseless sensor.
+    fn short_scenario() -> Scenario {
+        let mut s = Scenario::default();
+        s.flight.time_limit = 2.0;
+        s.flight.flights_per_plume = 2;
+        s.puffs.warmup = 9.0;
+        s
+    }
+
+    fn output_bytes(records: &[FlightRecord]) -> Vec<u8> {
+        let mut out = Vec::new();
+        write_flights_csv(&mut out, records).unwrap();
+        let tracks: Vec<_> = records.iter().map(|r| r.track.clone()).collect();
+        write_tracks_csv(&mut out, &tracks).unwrap();
+        out
+    }
+
+    #[test]
+    fn output_is_identical_for_one_and_two_threads() {
+        let scenario = short_scenario();
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| simulate(&scenario, Condition::Disturbed, 5, 42, None).unwrap())
+        };
+        let (one, two) = (run(1), run(2));
+        assert_eq!(one.len(), 5);
+        assert_eq!(
+            one.iter().map(|r| r.index).collect::<Vec<_>>(),
+            vec![0, 1, 2, 3, 4]
+        );
+        assert_eq!(output_bytes(&one), output_bytes(&two));
+        // A different seed gives different flights (the test would pass vacuously otherwise).
+        let other = simulate(&scenario, Condition::Disturbed, 5, 43, None).unwrap();
+        assert_ne!(output_bytes(&one), output_bytes(&other));
+    }
+
+    #[test]
+    fn a_flight_does_not_depend_on_its_plume_companions_streams() {
+        // Flight 2's navigator and sensor streams are the same whether it shares a plume with
+        // flight 3 or not; with its own plume (realisation 2) vs. a shared one (realisation 1)
+        // only the plume differs. With the same plume realisation the flight is identical.
+        let mut a = short_scenario();
+        a.flight.flights_per_plume = 1;
+        let own = simulate(&a, Condition::Undisturbed, 3, 7, None).unwrap();
+        let mut b = short_scenario();
+        b.flight.flights_per_plume = 3;
+        let shared = simulate(&b, Condition::Undisturbed, 3, 7, None).unwrap();
+        // Flight 0 flies in realisation 0 in both runs.
+        assert_eq!(own[0].track, shared[0].track);
+    }
+
+    #[test]
+    fn release_point_outside_the_tunnel_is_refused() {
+        let e = simulate_from(
+            &Scenario::default(),
+            Condition::Undisturbed,
+            [5.0, 0.0, 0.0],
+            1,
+            1,
+            None,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("flight.release"), "{e}");
+    }
+
+    #[test]
+    fn bad_flight_settings_name_their_key() {
+        let mut s = Scenario::default();
+        s.flight.capture_radius = -1.0;
+        let e = simulate(&s, Condition::Undisturbed, 1, 1, None)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("flight.capture_radius"), "{e}");
+        let s = Scenario {
+            sensor: SensorConfig {
+                threshold: -3.0,
+                ..SensorConfig::exact(1.0)
+            },
+            ..Scenario::default()
+        };
+        let e = simulate(&s, Condition::Undisturbed, 1, 1, None)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("sensor.threshold"), "{e}");
+    }
+
+    #[test]
+    fn flights_csv_has_the_documented_columns() {
+        let records = simulate(&short_scenario(), Condition::Undisturbed, 2, 3, None).unwrap();
+        let mut out = Vec::new();
+        write_flights_csv(&mut out, &records).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next(),
+            Some("flight,outcome,duration_s,path_length_m,relative_time")
+        );
+        for (line, r) in lines.zip(&records) {
+            let cols: Vec<&str> = line.split(',').collect();
+            assert_eq!(cols.len(), 5, "{line}");
+            assert_eq!(cols[1], r.outcome.as_str());
+            assert_eq!(cols[4].is_empty(), r.outcome != Outcome::Source);
+        }
+    }
 }

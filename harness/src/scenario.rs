@@ -279,3 +279,131 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, column)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_the_wind_tunnel_of_design_section_3_and_valid() {
+        let s = Scenario::default();
+        s.validate().unwrap();
+        assert_eq!(s.dt, 1.0 / 75.0);
+        assert_eq!(
+            (
+                s.tunnel.x_max - s.tunnel.x_min,
+                s.tunnel.y_max - s.tunnel.y_min
+            ),
+            (3.0, 1.0)
+        );
+        assert_eq!(s.tunnel.z_max - s.tunnel.z_min, 1.0);
+        assert_eq!(
+            (s.wind.speed, s.wake.x, s.wake.diameter),
+            (0.25, -0.2, 0.05)
+        );
+    }
+
+    #[test]
+    fn toml_round_trips_defaults_and_changed_values() {
+        let mut s = Scenario::default();
+        assert_eq!(
+            Scenario::from_toml_str(&s.to_toml_string(), "a.toml").unwrap(),
+            s
+        );
+        s.dt = 0.01;
+        s.wind.turbulence_intensity = 0.071;
+        s.wind.grid = [16, 6, 7];
+        s.wake.strouhal = 0.21;
+        s.puffs.pulse_frequency = 2.5;
+        s.puffs.max_puffs = 1234;
+        let back = Scenario::from_toml_str(&s.to_toml_string(), "b.toml").unwrap();
+        assert_eq!(back, s);
+    }
+
+    #[test]
+    fn a_partial_file_keeps_the_other_defaults() {
+        let s = Scenario::from_toml_str("[wind]\nspeed = 0.3\n", "p.toml").unwrap();
+        assert_eq!(s.wind.speed, 0.3);
+        assert_eq!(s.wind.grid, WindConfig::default().grid);
+        assert_eq!(s.tunnel, TunnelConfig::default());
+    }
+
+    #[test]
+    fn an_unknown_key_is_refused_with_file_line_and_column() {
+        let text = "dt = 0.01\n[wind]\nspeed = 0.3\n  speeed = 1\n";
+        let e = Scenario::from_toml_str(text, "my.toml").unwrap_err();
+        match &e {
+            ScenarioError::Parse {
+                origin,
+                line,
+                column,
+                message,
+            } => {
+                assert_eq!((origin.as_str(), *line, *column), ("my.toml", 4, 3));
+                assert!(message.contains("speeed"), "{message}");
+            }
+            other => panic!("expected a parse error, got {other:?}"),
+        }
+        assert!(e.to_string().starts_with("my.toml:4:3:"), "{e}");
+    }
+
+    #[test]
+    fn a_syntax_error_or_wrong_type_names_its_line() {
+        let e = Scenario::from_toml_str("[wind]\nspeed = \"fast\"\n", "t.toml").unwrap_err();
+        assert!(matches!(e, ScenarioError::Parse { line: 2, .. }), "{e:?}");
+        let e = Scenario::from_toml_str("dt = 0.01\n[puffs\n", "t.toml").unwrap_err();
+        assert!(matches!(e, ScenarioError::Parse { line: 2, .. }), "{e:?}");
+    }
+
+    #[test]
+    fn an_out_of_range_value_names_key_value_and_range() {
+        let e = Scenario::from_toml_str("[wind]\nspeed = -1.5\n", "r.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("r.toml") && e.contains("wind.speed = -1.5"),
+            "{e}"
+        );
+        assert!(e.contains("0.01 ..= 5"), "{e}");
+        let e = Scenario::from_toml_str("[puffs]\npulse_duty = 0\n", "r.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("puffs.pulse_duty"), "{e}");
+        let e = Scenario::from_toml_str("[tunnel]\nx_min = 0.5\n", "r.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("tunnel.x_min"), "{e}");
+        let e = Scenario::from_toml_str("dt = nan\n", "r.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("dt = NaN"), "{e}");
+    }
+
+    #[test]
+    fn an_unstable_wind_scheme_is_refused_naming_the_limit() {
+        // Cell Péclet: U·dx/K = (0.25 + 3·0.0075)·0.25/0.01 ≈ 6.8 > 2.
+        let e = Scenario::from_toml_str("[wind]\ndiffusivity = 0.01\n", "u.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("wind.diffusivity") && e.contains("Péclet"),
+            "{e}"
+        );
+        // Diffusion number: K·dt·Σ1/h² = 1·(1/75)·(3·16) = 0.64 > 0.5.
+        let e = Scenario::from_toml_str("[wind]\ndiffusivity = 1.0\n", "u.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("wind.diffusivity") && e.contains("diffusion number"),
+            "{e}"
+        );
+        // Just below the limit is accepted: 0.78·(1/75)·48 = 0.499.
+        Scenario::from_toml_str("[wind]\ndiffusivity = 0.78\n", "u.toml").unwrap();
+    }
+
+    #[test]
+    fn line_column_counts_characters() {
+        assert_eq!(line_column("ab\ncé d", 7), (2, 4));
+        assert_eq!(line_column("x", 0), (1, 1));
+    }
+}

@@ -33,7 +33,10 @@ pub struct Noise {
 
 impl Noise {
     /// No noise at all.
-    pub const NONE: Noise = Noise { mean: 0.0, std: 0.0 };
+    pub const NONE: Noise = Noise {
+        mean: 0.0,
+        std: 0.0,
+    };
 
     /// One draw of the noise from `rng` (no draw when `std` is 0).
     #[inline]
@@ -46,7 +49,13 @@ impl Noise {
         }
     }
 
-    fn validate(&self, key: &str, max_mean: f64, max_std: f64, unit: &str) -> Result<(), ScenarioError> {
+    fn validate(
+        &self,
+        key: &str,
+        max_mean: f64,
+        max_std: f64,
+        unit: &str,
+    ) -> Result<(), ScenarioError> {
         check_range(&format!("{key}.mean"), self.mean, -max_mean, max_mean, unit)?;
         check_range(&format!("{key}.std"), self.std, 0.0, max_std, unit)
     }
@@ -66,32 +75,63 @@ pub struct SensorConfig {
     pub wind_speed: Noise,
 }
 
+/// The defaults: a threshold at which the default plume is intermittent along a flight (about
+/// half the ticks of a default undisturbed flight detect odor), and modest noise on every
+/// channel (the paper's full model has noisy input; [`SensorConfig::exact`] is MothPy's).
 impl Default for SensorConfig {
     fn default() -> Self {
         Self {
             threshold: DEFAULT_THRESHOLD,
+            concentration: Noise {
+                mean: 0.0,
+                std: 0.2 * DEFAULT_THRESHOLD,
+            },
+            wind_direction: Noise {
+                mean: 0.0,
+                std: 0.1,
+            },
+            wind_speed: Noise {
+                mean: 0.0,
+                std: 0.02,
+            },
+        }
+    }
+}
+
+/// Default detection threshold (plume concentration units, mass/m³).
+const DEFAULT_THRESHOLD: f64 = 500.0;
+
+impl SensorConfig {
+    /// A noiseless sensor with detection threshold `threshold`.
+    pub fn exact(threshold: f64) -> Self {
+        Self {
+            threshold,
             concentration: Noise::NONE,
             wind_direction: Noise::NONE,
             wind_speed: Noise::NONE,
         }
     }
-}
 
-/// Default detection threshold (plume concentration units).
-const DEFAULT_THRESHOLD: f64 = 1.0;
-
-impl SensorConfig {
     /// Checks every value; errors name the key (`sensor.wind_direction.std`, …) and the range.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         check_range("sensor.threshold", self.threshold, 0.0, 1e12, "")?;
-        self.concentration.validate("sensor.concentration", 1e12, 1e12, "")?;
-        self.wind_direction.validate("sensor.wind_direction", std::f64::consts::PI, std::f64::consts::PI, "rad")?;
-        self.wind_speed.validate("sensor.wind_speed", 10.0, 10.0, "m/s")
+        self.concentration
+            .validate("sensor.concentration", 1e12, 1e12, "")?;
+        self.wind_direction.validate(
+            "sensor.wind_direction",
+            std::f64::consts::PI,
+            std::f64::consts::PI,
+            "rad",
+        )?;
+        self.wind_speed
+            .validate("sensor.wind_speed", 10.0, 10.0, "m/s")
     }
 
     /// `true` when the sensor reports exactly what it reads.
     pub fn is_exact(&self) -> bool {
-        [self.concentration, self.wind_direction, self.wind_speed].iter().all(|n| *n == Noise::NONE)
+        [self.concentration, self.wind_direction, self.wind_speed]
+            .iter()
+            .all(|n| *n == Noise::NONE)
     }
 }
 
@@ -119,7 +159,11 @@ impl Sensor {
     /// A sensor with the given (validated) settings drawing its noise from `rng`.
     pub fn new(config: &SensorConfig, rng: Rng) -> Self {
         let mean = config.wind_direction.mean;
-        Self { config: config.clone(), rng, fixed_rotation: (mean.cos(), mean.sin()) }
+        Self {
+            config: config.clone(),
+            rng,
+            fixed_rotation: (mean.cos(), mean.sin()),
+        }
     }
 
     /// Reads concentration `c` and wind `w` at the navigator and reports them with noise.
@@ -141,7 +185,11 @@ impl Sensor {
                 wind = [wind[0] * k, wind[1] * k, wind[2] * k];
             }
         }
-        Reading { concentration, odor: concentration > cfg.threshold, wind }
+        Reading {
+            concentration,
+            odor: concentration > cfg.threshold,
+            wind,
+        }
     }
 }
 
@@ -168,13 +216,19 @@ mod tests {
     fn assert_moments(xs: &[f64], mean: f64, std: f64) {
         let n = xs.len() as f64;
         let (m, s) = moments(xs);
-        assert!((m - mean).abs() < 5.0 * std / n.sqrt(), "mean {m} vs {mean}");
-        assert!((s - std).abs() < 5.0 * std / (2.0 * n).sqrt(), "std {s} vs {std}");
+        assert!(
+            (m - mean).abs() < 5.0 * std / n.sqrt(),
+            "mean {m} vs {mean}"
+        );
+        assert!(
+            (s - std).abs() < 5.0 * std / (2.0 * n).sqrt(),
+            "std {s} vs {std}"
+        );
     }
 
     #[test]
     fn zero_noise_is_exact() {
-        let mut s = sensor(SensorConfig { threshold: 0.5, ..SensorConfig::default() });
+        let mut s = sensor(SensorConfig::exact(0.5));
         let w = [0.25, -0.03, 0.01];
         for c in [0.0, 0.4999, 0.5, 0.5001, 7.0] {
             let r = s.sense(c, w);
@@ -186,20 +240,43 @@ mod tests {
 
     #[test]
     fn concentration_noise_has_the_configured_moments() {
-        let noise = Noise { mean: 0.3, std: 2.0 };
-        let mut s = sensor(SensorConfig { concentration: noise, ..SensorConfig::default() });
-        let xs: Vec<f64> = (0..20_000).map(|_| s.sense(5.0, [0.25, 0.0, 0.0]).concentration - 5.0).collect();
+        let noise = Noise {
+            mean: 0.3,
+            std: 2.0,
+        };
+        let mut s = sensor(SensorConfig {
+            concentration: noise,
+            ..SensorConfig::exact(1.0)
+        });
+        let xs: Vec<f64> = (0..20_000)
+            .map(|_| s.sense(5.0, [0.25, 0.0, 0.0]).concentration - 5.0)
+            .collect();
         assert_moments(&xs, 0.3, 2.0);
         // The threshold acts on the noisy value: P(5 + η > 1) = P(z > (1 − 5.3)/2) = Φ(2.15) ≈ 0.9842.
-        let mut s = sensor(SensorConfig { concentration: noise, ..SensorConfig::default() });
-        let hits = (0..20_000).filter(|_| s.sense(5.0, [0.25, 0.0, 0.0]).odor).count() as f64 / 20_000.0;
-        assert!((hits - 0.9842).abs() < 5.0 * (0.9842f64 * 0.0158 / 20_000.0).sqrt(), "{hits}");
+        let mut s = sensor(SensorConfig {
+            concentration: noise,
+            ..SensorConfig::exact(1.0)
+        });
+        let hits = (0..20_000)
+            .filter(|_| s.sense(5.0, [0.25, 0.0, 0.0]).odor)
+            .count() as f64
+            / 20_000.0;
+        assert!(
+            (hits - 0.9842).abs() < 5.0 * (0.9842f64 * 0.0158 / 20_000.0).sqrt(),
+            "{hits}"
+        );
     }
 
     #[test]
     fn direction_noise_is_a_heading_rotation_with_the_configured_moments() {
-        let noise = Noise { mean: -0.1, std: 0.2 };
-        let mut s = sensor(SensorConfig { wind_direction: noise, ..SensorConfig::default() });
+        let noise = Noise {
+            mean: -0.1,
+            std: 0.2,
+        };
+        let mut s = sensor(SensorConfig {
+            wind_direction: noise,
+            ..SensorConfig::exact(1.0)
+        });
         let w: [f64; 3] = [0.3, 0.1, 0.05];
         let heading = w[1].atan2(w[0]);
         let angles: Vec<f64> = (0..20_000)
@@ -216,8 +293,14 @@ mod tests {
 
     #[test]
     fn speed_noise_changes_only_the_magnitude() {
-        let noise = Noise { mean: 0.02, std: 0.05 };
-        let mut s = sensor(SensorConfig { wind_speed: noise, ..SensorConfig::default() });
+        let noise = Noise {
+            mean: 0.02,
+            std: 0.05,
+        };
+        let mut s = sensor(SensorConfig {
+            wind_speed: noise,
+            ..SensorConfig::exact(1.0)
+        });
         let w = [1.0, 0.0, 0.0];
         let errs: Vec<f64> = (0..20_000)
             .map(|_| {
@@ -232,21 +315,44 @@ mod tests {
     #[test]
     fn a_constant_bias_without_spread_is_deterministic() {
         let cfg = SensorConfig {
-            wind_direction: Noise { mean: std::f64::consts::FRAC_PI_2, std: 0.0 },
-            wind_speed: Noise { mean: -0.05, std: 0.0 },
-            ..SensorConfig::default()
+            wind_direction: Noise {
+                mean: std::f64::consts::FRAC_PI_2,
+                std: 0.0,
+            },
+            wind_speed: Noise {
+                mean: -0.05,
+                std: 0.0,
+            },
+            ..SensorConfig::exact(1.0)
         };
         let r = sensor(cfg).sense(0.0, [0.25, 0.0, 0.0]).wind;
         // +x wind turned by +90° about z and slowed to 0.2 m/s: (0, 0.2, 0).
-        assert!(r[0].abs() < 1e-12 && (r[1] - 0.2).abs() < 1e-12 && r[2] == 0.0, "{r:?}");
+        assert!(
+            r[0].abs() < 1e-12 && (r[1] - 0.2).abs() < 1e-12 && r[2] == 0.0,
+            "{r:?}"
+        );
     }
 
     #[test]
     fn validation_names_the_key() {
-        let cfg = SensorConfig { wind_speed: Noise { mean: 0.0, std: -1.0 }, ..SensorConfig::default() };
+        let cfg = SensorConfig {
+            wind_speed: Noise {
+                mean: 0.0,
+                std: -1.0,
+            },
+            ..SensorConfig::exact(1.0)
+        };
         let e = cfg.validate().unwrap_err().to_string();
         assert!(e.contains("sensor.wind_speed.std"), "{e}");
-        let cfg = SensorConfig { threshold: f64::NAN, ..SensorConfig::default() };
-        assert!(cfg.validate().unwrap_err().to_string().contains("sensor.threshold"));
+        let cfg = SensorConfig {
+            threshold: f64::NAN,
+            ..SensorConfig::exact(1.0)
+        };
+        assert!(
+            cfg.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("sensor.threshold")
+        );
     }
 }

@@ -105,7 +105,18 @@ impl WakeConfig {
     }
 }
 
-/// The wake of one cylinder in a given mean wind.
+/// One shed vortex at the wake's current time.
+#[derive(Clone, Copy, Debug)]
+struct Vortex {
+    x: f64,
+    y: f64,
+    /// Circulation over 2π, m²/s.
+    strength: f64,
+    /// Squared core radius, m².
+    core_sq: f64,
+}
+
+/// The wake of one cylinder in a given mean wind, at a settable time.
 #[derive(Clone, Debug)]
 pub struct Wake {
     centre: [f64; 2],
@@ -126,6 +137,8 @@ pub struct Wake {
     decay_time: f64,
     /// Age at which a vortex has left the tunnel, s.
     max_age: f64,
+    /// The vortices alive at the current time.
+    vortices: Vec<Vortex>,
 }
 
 impl Wake {
@@ -136,7 +149,7 @@ impl Wake {
         let frequency = cfg.strouhal * speed / d;
         let convection = cfg.convection * speed;
         let shed_x = cfg.x + cfg.formation_length * d;
-        Self {
+        let mut wake = Self {
             centre: [cfg.x, cfg.y],
             radius_sq: 0.25 * d * d,
             z_top: tunnel.z_min + cfg.height,
@@ -150,6 +163,32 @@ impl Wake {
             core_growth4: 4.0 * cfg.core_growth,
             decay_time: cfg.decay_time,
             max_age: ((tunnel.x_max - shed_x) / convection).max(0.0),
+            vortices: Vec::new(),
+        };
+        wake.set_time(0.0);
+        wake
+    }
+
+    /// Places the street at time `t`: vortex `n`, shed at `n·half_period`, exists while
+    /// `0 ≤ age = t − n·half_period ≤ max_age`.
+    pub fn set_time(&mut self, t: f64) {
+        let first = ((t - self.max_age) / self.half_period).ceil() as i64;
+        let last = (t / self.half_period).floor() as i64;
+        self.vortices.clear();
+        for n in first..=last {
+            let age = t - n as f64 * self.half_period;
+            // Even vortices: +y row, clockwise; odd: −y row, anticlockwise.
+            let (side, spin) = if n.rem_euclid(2) == 0 {
+                (1.0, -1.0)
+            } else {
+                (-1.0, 1.0)
+            };
+            self.vortices.push(Vortex {
+                x: self.shed_x + self.convection * age,
+                y: self.centre[1] + side * self.row_offset,
+                strength: spin * self.circulation * (-age / self.decay_time).exp() / (2.0 * PI),
+                core_sq: self.core_sq + self.core_growth4 * age,
+            });
         }
     }
 
@@ -164,8 +203,8 @@ impl Wake {
         p[2] <= self.z_top && dx * dx + dy * dy < self.radius_sq
     }
 
-    /// Velocity the cylinder and its vortex street add at `p` at time `t`, m/s.
-    pub fn perturbation(&self, p: [f64; 3], t: f64) -> [f64; 3] {
+    /// Velocity the cylinder and its vortex street add at `p` at the current time, m/s.
+    pub fn perturbation(&self, p: [f64; 3]) -> [f64; 3] {
         if p[2] > self.z_top {
             return [0.0; 3];
         }
@@ -177,39 +216,144 @@ impl Wake {
         } else {
             (0.0, 0.0)
         };
-        // Vortices n with 0 ≤ age = t − n·half_period ≤ max_age.
-        let first = ((t - self.max_age) / self.half_period).ceil() as i64;
-        let last = (t / self.half_period).floor() as i64;
-        for n in first..=last {
-            let age = t - n as f64 * self.half_period;
-            let upper = n.rem_euclid(2) == 0;
-            let vx = self.shed_x + self.convection * age;
-            let vy = self.centre[1]
-                + if upper {
-                    self.row_offset
-                } else {
-                    -self.row_offset
-                };
-            let gamma = if upper {
-                -self.circulation
-            } else {
-                self.circulation
-            } * (-age / self.decay_time).exp();
-            let core_sq = self.core_sq + self.core_growth4 * age;
-            let (dx, dy) = (p[0] - vx, p[1] - vy);
+        for w in &self.vortices {
+            let (dx, dy) = (p[0] - w.x, p[1] - w.y);
             let d2 = dx * dx + dy * dy;
             if d2 == 0.0 {
                 continue;
             }
-            let core = if d2 < CORE_CUTOFF_SQ * core_sq {
-                1.0 - (-d2 / core_sq).exp()
+            let core = if d2 < CORE_CUTOFF_SQ * w.core_sq {
+                1.0 - (-d2 / w.core_sq).exp()
             } else {
                 1.0
             };
-            let k = gamma * core / (2.0 * PI * d2);
+            let k = w.strength * core / d2;
             u -= k * dy;
             v += k * dx;
         }
         [u, v, 0.0]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn wake(cfg: &WakeConfig, speed: f64) -> Wake {
+        let wind = WindConfig {
+            speed,
+            ..WindConfig::default()
+        };
+        Wake::new(cfg, &wind, &TunnelConfig::default())
+    }
+
+    /// Shedding frequency measured from the crosswind velocity behind the cylinder: sign changes
+    /// of `v` at a probe on the axis over `duration`, two per period.
+    fn measured_frequency(w: &Wake, probe: [f64; 3], duration: f64) -> f64 {
+        let dt = 0.001;
+        let steps = (duration / dt) as usize;
+        let mut w = w.clone();
+        let v: Vec<f64> = (0..steps)
+            .map(|i| {
+                w.set_time(i as f64 * dt);
+                w.perturbation(probe)[1]
+            })
+            .collect();
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let crossings = v
+            .windows(2)
+            .filter(|p| (p[0] - mean) * (p[1] - mean) < 0.0)
+            .count();
+        crossings as f64 / (2.0 * duration)
+    }
+
+    #[test]
+    fn the_wake_sheds_at_strouhal_times_speed_over_diameter() {
+        let cfg = WakeConfig::default();
+        for (speed, expected) in [(0.25, 1.0), (0.5, 2.0)] {
+            let w = wake(&cfg, speed);
+            assert!((w.shedding_frequency() - expected).abs() < 1e-12);
+            for probe in [[0.0, 0.0, 0.0], [0.6, 0.0, 0.2]] {
+                let f = measured_frequency(&w, probe, 30.0);
+                assert!(
+                    (f / expected - 1.0).abs() < 0.05,
+                    "U {speed} at {probe:?}: {f} Hz"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn potential_flow_is_tangent_to_the_cylinder_and_doubles_at_its_shoulders() {
+        let cfg = WakeConfig {
+            circulation: 0.0,
+            ..WakeConfig::default()
+        };
+        let (u0, r) = (0.25, 0.025);
+        let w = wake(&cfg, u0);
+        for k in 0..16 {
+            let a = k as f64 * PI / 8.0;
+            let (nx, ny) = (a.cos(), a.sin());
+            let p = [cfg.x + r * nx, cfg.y + r * ny, 0.0];
+            let d = w.perturbation(p);
+            let (u, v) = (u0 + d[0], d[1]);
+            assert!((u * nx + v * ny).abs() < 1e-12, "normal flow at angle {a}");
+            // Surface speed of potential flow: 2U|sin θ|.
+            assert!(((u * u + v * v).sqrt() - 2.0 * u0 * ny.abs()).abs() < 1e-12);
+        }
+        // Far away the cylinder hardly matters (perturbation ~ U·R²/r²).
+        let d = w.perturbation([2.0, 0.3, 0.0]);
+        assert!(d[0].abs() < u0 * 2e-4 && d[1].abs() < u0 * 2e-4);
+    }
+
+    #[test]
+    fn a_lone_vortex_swirls_at_gamma_over_two_pi_r_outside_its_core() {
+        // Only vortex 0 exists at t = 0 when max_age < half period: use a tunnel ending just
+        // behind the formation point.
+        let cfg = WakeConfig {
+            decay_time: 1000.0,
+            ..WakeConfig::default()
+        };
+        let tunnel = TunnelConfig {
+            x_max: -0.2 + 0.075 + 0.01,
+            ..TunnelConfig::default()
+        };
+        let w = Wake::new(&cfg, &WindConfig::default(), &tunnel);
+        let (vx, vy) = (-0.2 + 0.075, w.row_offset);
+        let gamma = -1.5 * 0.25 * 0.05; // upper row: clockwise
+        let r = 0.2;
+        let p = [vx, vy + r, 0.0];
+        let d = w.perturbation(p);
+        // Remove the cylinder's own potential-flow part.
+        let pot = Wake::new(
+            &WakeConfig {
+                circulation: 0.0,
+                ..cfg.clone()
+            },
+            &WindConfig::default(),
+            &tunnel,
+        )
+        .perturbation(p);
+        let u = d[0] - pot[0];
+        // Above a clockwise vortex the swirl points along +x: u = −Γ/(2πr) > 0.
+        assert!((u - (-gamma / (2.0 * PI * r))).abs() < 1e-9, "{u}");
+        assert!((d[1] - pot[1]).abs() < 1e-12);
+    }
+
+    #[test]
+    fn inside_the_cylinder_and_above_it() {
+        let w = wake(
+            &WakeConfig {
+                height: 0.6,
+                ..WakeConfig::default()
+            },
+            0.25,
+        );
+        assert!(w.inside_cylinder([-0.2, 0.01, 0.0]));
+        assert!(!w.inside_cylinder([-0.2, 0.03, 0.0]));
+        // The cylinder rises 0.6 m from the floor at z = −0.5: no wake above z = 0.1.
+        assert!(!w.inside_cylinder([-0.2, 0.0, 0.2]));
+        assert_eq!(w.perturbation([0.3, 0.0, 0.2]), [0.0; 3]);
+        assert!(w.perturbation([0.3, 0.0, 0.0])[1] != 0.0);
     }
 }

@@ -72,9 +72,10 @@ impl WindConfig {
     }
 
     /// Checks the ranges, then the stability of the explicit scheme at time step `dt`:
-    /// cell Péclet number `|u|·h/K ≤ 2` along each axis (centred advection without wiggles),
-    /// diffusion number `K·dt·Σ 1/h² ≤ ½`, and CFL number `Σ |u|·dt/h ≤ 1`, where `|u|` bounds
-    /// each component by the mean plus three fluctuation standard deviations.
+    /// cell Péclet number `|u|·h/K ≤ 2` along each axis (centred advection without wiggles) and
+    /// diffusion number `K·dt·Σ 1/h² ≤ ½` (forward Euler on the 7-point Laplacian), where `|u|`
+    /// bounds each component by the mean plus three fluctuation standard deviations. Together
+    /// they imply the CFL condition: `Σ |u|·dt/h = Σ (|u|·h/K)·(K·dt/h²) ≤ 2·½ = 1`.
     pub fn validate(&self, dt: f64, tunnel: &TunnelConfig) -> Result<(), ScenarioError> {
         check_range("wind.speed", self.speed, 0.01, 5.0, "m/s")?;
         check_range(
@@ -101,7 +102,7 @@ impl WindConfig {
         let k = self.diffusivity;
         for (a, axis) in ["x", "y", "z"].iter().enumerate() {
             let peclet = bound[a] * h[a] / k;
-            if bound[a] > 0.0 && !(peclet <= 2.0) {
+            if bound[a] > 0.0 && peclet > 2.0 {
                 return Err(ScenarioError::Unstable {
                     key: "wind.diffusivity".into(),
                     limit: format!("cell Péclet number |u|·d{axis}/K along {axis}"),
@@ -128,16 +129,6 @@ impl WindConfig {
                 ),
             });
         }
-        let cfl: f64 = (0..3).map(|a| bound[a] * dt / h[a]).sum();
-        if cfl > 1.0 {
-            return Err(ScenarioError::Unstable {
-                key: "dt".into(),
-                limit: "CFL number Σ |u|·dt/h".into(),
-                value: cfl,
-                max: 1.0,
-                hint: "lower dt or coarsen wind.grid".into(),
-            });
-        }
         Ok(())
     }
 }
@@ -149,8 +140,8 @@ pub struct WindField {
     n: [usize; 3],
     /// Nodes per axis including the halo (`n + 2`).
     full: [usize; 3],
-    /// Grid spacing, m.
-    h: [f64; 3],
+    /// Inverse grid spacing, 1/m.
+    inv_h: [f64; 3],
     /// Position of interior node (0, 0, 0): the tunnel's lower corner, m.
     origin: [f64; 3],
     /// Mean velocity, m/s.
@@ -159,12 +150,12 @@ pub struct WindField {
     diffusivity: f64,
     /// Time step, s.
     dt: f64,
-    /// Velocity components at every node (halo included), x fastest.
-    field: [Vec<f64>; 3],
-    /// Scratch buffers for the next interior values.
-    next: [Vec<f64>; 3],
-    /// Corner noise per component, corner index `bx + 2·by + 4·bz`.
-    corner_noise: [[f64; 8]; 3],
+    /// Velocity at every node (halo included), x fastest.
+    field: Vec<[f64; 3]>,
+    /// Scratch buffer for the next interior values.
+    next: Vec<[f64; 3]>,
+    /// Corner noise, corner index `bx + 2·by + 4·bz`, m/s.
+    corner_noise: [[f64; 3]; 8],
     /// OU decay factor per step, `e^{−dt/τ}`.
     noise_decay: f64,
     /// OU innovation std per step, `σ·√(1 − decay²)`.
@@ -184,19 +175,21 @@ impl WindField {
         let sigma = cfg.fluctuation_std();
         let noise_decay = (-dt / cfg.correlation_time).exp();
         let noise_kick = sigma * (1.0 - noise_decay * noise_decay).sqrt();
-        let corner_noise: [[f64; 8]; 3] = std::array::from_fn(|_| {
-            std::array::from_fn(|_| sigma * rng.sample::<f64, _>(StandardNormal))
-        });
+        let mut corner_noise = [[0.0; 3]; 8];
+        for q in corner_noise.iter_mut().flatten() {
+            *q = sigma * rng.sample::<f64, _>(StandardNormal);
+        }
+        let h = cfg.spacing(tunnel);
         let mut field = Self {
             n,
             full,
-            h: cfg.spacing(tunnel),
+            inv_h: h.map(|h| 1.0 / h),
             origin: tunnel.min(),
             mean,
             diffusivity: cfg.diffusivity,
             dt,
-            field: std::array::from_fn(|c| vec![mean[c]; len]),
-            next: std::array::from_fn(|c| vec![mean[c]; len]),
+            field: vec![mean; len],
+            next: vec![mean; len],
             corner_noise,
             noise_decay,
             noise_kick,
@@ -209,49 +202,54 @@ impl WindField {
 
     /// Advances the field by one time step.
     pub fn step(&mut self) {
-        for corners in &mut self.corner_noise {
-            for q in corners.iter_mut() {
-                let xi: f64 = self.rng.sample(StandardNormal);
-                *q = self.noise_decay * *q + self.noise_kick * xi;
-            }
+        for q in self.corner_noise.iter_mut().flatten() {
+            let xi: f64 = self.rng.sample(StandardNormal);
+            *q = self.noise_decay * *q + self.noise_kick * xi;
         }
         self.apply_boundary();
         self.advect_diffuse();
     }
 
     /// Velocity at `p` (trilinear between nodes; `p` is clamped into the tunnel), m/s.
+    #[inline]
     pub fn velocity_at(&self, p: [f64; 3]) -> [f64; 3] {
-        let mut base = 0;
-        let mut frac = [0.0; 3];
         let stride = [1, self.full[0], self.full[0] * self.full[1]];
+        let mut base = 0;
+        let mut t = [0.0; 3];
         for a in 0..3 {
-            let f = ((p[a] - self.origin[a]) / self.h[a]).clamp(0.0, (self.n[a] - 1) as f64);
-            // `f` is finite or NaN; `as` saturates NaN to 0.
+            let f = ((p[a] - self.origin[a]) * self.inv_h[a]).clamp(0.0, (self.n[a] - 1) as f64);
+            // A NaN coordinate gives node 0 (`as` saturates) and a NaN velocity.
             let i = (f as usize).min(self.n[a] - 2);
-            frac[a] = if f.is_nan() { 0.0 } else { f - i as f64 };
+            t[a] = f - i as f64;
             base += (i + 1) * stride[a];
         }
-        let [tx, ty, tz] = frac;
+        let f = &self.field;
         let (sx, sy, sz) = (stride[0], stride[1], stride[2]);
-        std::array::from_fn(|c| {
-            let f = &self.field[c];
-            let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
-            let x00 = lerp(f[base], f[base + sx], tx);
-            let x10 = lerp(f[base + sy], f[base + sy + sx], tx);
-            let x01 = lerp(f[base + sz], f[base + sz + sx], tx);
-            let x11 = lerp(f[base + sz + sy], f[base + sz + sy + sx], tx);
-            lerp(lerp(x00, x10, ty), lerp(x01, x11, ty), tz)
-        })
+        let lerp = |a: [f64; 3], b: [f64; 3], t: f64| {
+            [
+                a[0] + (b[0] - a[0]) * t,
+                a[1] + (b[1] - a[1]) * t,
+                a[2] + (b[2] - a[2]) * t,
+            ]
+        };
+        let x00 = lerp(f[base], f[base + sx], t[0]);
+        let x10 = lerp(f[base + sy], f[base + sy + sx], t[0]);
+        let x01 = lerp(f[base + sz], f[base + sz + sx], t[0]);
+        let x11 = lerp(f[base + sz + sy], f[base + sz + sy + sx], t[0]);
+        lerp(lerp(x00, x10, t[1]), lerp(x01, x11, t[1]), t[2])
     }
 
     /// Sets every face node read by the interior stencil to the mean plus interpolated noise.
     fn apply_boundary(&mut self) {
-        for (c, field) in self.field.iter_mut().enumerate() {
-            let q = &self.corner_noise[c];
-            for (idx, w) in &self.faces {
-                let noise: f64 = w.iter().zip(q).map(|(w, q)| w * q).sum();
-                field[*idx] = self.mean[c] + noise;
+        let q = &self.corner_noise;
+        for (idx, w) in &self.faces {
+            let mut v = self.mean;
+            for (w, q) in w.iter().zip(q) {
+                v[0] += w * q[0];
+                v[1] += w * q[1];
+                v[2] += w * q[2];
             }
+            self.field[*idx] = v;
         }
     }
 
@@ -259,36 +257,42 @@ impl WindField {
     fn advect_diffuse(&mut self) {
         let [nx, ny, nz] = self.n;
         let (sy, sz) = (self.full[0], self.full[0] * self.full[1]);
-        let inv2h = self.h.map(|h| 0.5 / h);
-        let inv_h2 = self.h.map(|h| 1.0 / (h * h));
-        let (k, dt) = (self.diffusivity, self.dt);
-        let [u, v, w] = &self.field;
+        let inv2h = self.inv_h.map(|g| 0.5 * g);
+        let k_inv_h2 = self.inv_h.map(|g| self.diffusivity * g * g);
+        let dt = self.dt;
+        let f = &self.field;
         for kz in 1..=nz {
             for jy in 1..=ny {
                 let row = kz * sz + jy * sy;
                 for i in row + 1..=row + nx {
-                    let vel = [u[i], v[i], w[i]];
-                    for (c, f) in self.field.iter().enumerate() {
-                        let (fc, fxm, fxp) = (f[i], f[i - 1], f[i + 1]);
-                        let (fym, fyp, fzm, fzp) = (f[i - sy], f[i + sy], f[i - sz], f[i + sz]);
-                        let advection = vel[0] * (fxp - fxm) * inv2h[0]
-                            + vel[1] * (fyp - fym) * inv2h[1]
-                            + vel[2] * (fzp - fzm) * inv2h[2];
-                        let laplacian = (fxp - 2.0 * fc + fxm) * inv_h2[0]
-                            + (fyp - 2.0 * fc + fym) * inv_h2[1]
-                            + (fzp - 2.0 * fc + fzm) * inv_h2[2];
-                        self.next[c][i] = fc + dt * (k * laplacian - advection);
+                    let vel = f[i];
+                    let (xm, xp, ym, yp, zm, zp) = (
+                        f[i - 1],
+                        f[i + 1],
+                        f[i - sy],
+                        f[i + sy],
+                        f[i - sz],
+                        f[i + sz],
+                    );
+                    let mut out = [0.0; 3];
+                    for c in 0..3 {
+                        let fc = vel[c];
+                        let advection = vel[0] * (xp[c] - xm[c]) * inv2h[0]
+                            + vel[1] * (yp[c] - ym[c]) * inv2h[1]
+                            + vel[2] * (zp[c] - zm[c]) * inv2h[2];
+                        let diffusion = (xp[c] - 2.0 * fc + xm[c]) * k_inv_h2[0]
+                            + (yp[c] - 2.0 * fc + ym[c]) * k_inv_h2[1]
+                            + (zp[c] - 2.0 * fc + zm[c]) * k_inv_h2[2];
+                        out[c] = fc + dt * (diffusion - advection);
                     }
+                    self.next[i] = out;
                 }
             }
         }
         for kz in 1..=nz {
             for jy in 1..=ny {
                 let row = kz * sz + jy * sy;
-                for c in 0..3 {
-                    self.field[c][row + 1..=row + nx]
-                        .copy_from_slice(&self.next[c][row + 1..=row + nx]);
-                }
+                self.field[row + 1..=row + nx].copy_from_slice(&self.next[row + 1..=row + nx]);
             }
         }
     }
@@ -332,4 +336,183 @@ fn face_weights(full: [usize; 3]) -> Vec<(usize, [f64; 8])> {
         }
     }
     faces
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{Domain, stream};
+
+    fn field(cfg: &WindConfig, dt: f64, seed: u64) -> WindField {
+        WindField::new(
+            cfg,
+            &TunnelConfig::default(),
+            dt,
+            stream(seed, Domain::Wind, 0),
+        )
+    }
+
+    fn max_deviation(f: &WindField, mean: [f64; 3]) -> f64 {
+        let mut worst: f64 = 0.0;
+        for i in 0..=30 {
+            for j in 0..=10 {
+                let p = [-0.2 + 0.1 * i as f64, -0.5 + 0.1 * j as f64, 0.1];
+                let v = f.velocity_at(p);
+                for c in 0..3 {
+                    let d = (v[c] - mean[c]).abs();
+                    // A NaN (a blown-up field) counts as the largest deviation.
+                    worst = if d.is_nan() {
+                        f64::INFINITY
+                    } else {
+                        worst.max(d)
+                    };
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn without_turbulence_the_mean_flow_is_steady() {
+        let cfg = WindConfig {
+            turbulence_intensity: 0.0,
+            ..WindConfig::default()
+        };
+        let mut f = field(&cfg, 0.01, 1);
+        for _ in 0..500 {
+            f.step();
+        }
+        assert!(max_deviation(&f, [0.25, 0.0, 0.0]) < 1e-12);
+    }
+
+    #[test]
+    fn interpolation_reproduces_a_linear_field_exactly() {
+        let mut f = field(&WindConfig::default(), 0.01, 1);
+        let [fx, fy, fz] = f.full;
+        let lin = |x: f64, y: f64, z: f64| [0.2 + 0.3 * x - 0.1 * y, 0.05 * z - 0.2 * x, x + y + z];
+        for k in 0..fz {
+            for j in 0..fy {
+                for i in 0..fx {
+                    // Node (i, j, k) of the halo grid sits one spacing below the tunnel corner.
+                    let pos: [f64; 3] = std::array::from_fn(|a| {
+                        let idx = [i, j, k][a] as f64 - 1.0;
+                        f.origin[a] + idx / f.inv_h[a]
+                    });
+                    f.field[(k * fy + j) * fx + i] = lin(pos[0], pos[1], pos[2]);
+                }
+            }
+        }
+        for p in [
+            [0.0, 0.0, 0.0],
+            [1.37, -0.41, 0.33],
+            [2.8, 0.5, -0.5],
+            [-0.2, 0.123, 0.499],
+        ] {
+            let (v, want) = (f.velocity_at(p), lin(p[0], p[1], p[2]));
+            for c in 0..3 {
+                assert!((v[c] - want[c]).abs() < 1e-12, "{p:?}: {v:?} vs {want:?}");
+            }
+        }
+        // Outside the tunnel the point is clamped to the nearest wall.
+        let (v, want) = (f.velocity_at([5.0, 0.0, 0.0]), lin(2.8, 0.0, 0.0));
+        assert!((v[0] - want[0]).abs() < 1e-12);
+    }
+
+    /// Sample std and lag-`lag` autocorrelation of corner 0's x noise after `steps` steps.
+    fn corner_noise_stats(dt: f64, steps: usize, lag: usize) -> (f64, f64) {
+        let mut f = field(&WindConfig::default(), dt, 3);
+        let series: Vec<f64> = (0..steps)
+            .map(|_| {
+                f.step();
+                f.corner_noise[0][0]
+            })
+            .collect();
+        let n = series.len() as f64;
+        let var = series.iter().map(|x| x * x).sum::<f64>() / n;
+        let cov = series
+            .iter()
+            .zip(&series[lag..])
+            .map(|(a, b)| a * b)
+            .sum::<f64>()
+            / (n - lag as f64);
+        (var.sqrt(), cov / var)
+    }
+
+    #[test]
+    fn boundary_noise_has_the_configured_std_and_correlation_time_for_any_dt() {
+        // σ = 0.03 · 0.25 m/s, τ = 2 s: autocorrelation at lag τ is e^{−1}. 2000 s of samples
+        // hold ~1000 correlation times, so the std is within a few % and the autocorrelation
+        // within ~0.05.
+        let sigma = 0.0075;
+        for dt in [0.01, 0.05] {
+            let steps = (2000.0 / dt) as usize;
+            let (std, rho) = corner_noise_stats(dt, steps, (2.0 / dt) as usize);
+            assert!((std / sigma - 1.0).abs() < 0.08, "dt {dt}: std {std}");
+            assert!((rho - (-1.0f64).exp()).abs() < 0.06, "dt {dt}: rho {rho}");
+        }
+    }
+
+    #[test]
+    fn turbulence_intensity_scales_the_interior_fluctuations() {
+        // Same noise sequence at twice the amplitude: fluctuations are small against the mean
+        // flow, so the nearly linear dynamics double them.
+        let spread = |ti: f64| {
+            let cfg = WindConfig {
+                turbulence_intensity: ti,
+                ..WindConfig::default()
+            };
+            let mut f = field(&cfg, 0.02, 5);
+            let mut sum_sq = 0.0;
+            for _ in 0..5000 {
+                f.step();
+                let v = f.velocity_at([1.3, 0.1, 0.0]);
+                sum_sq += v[1] * v[1];
+            }
+            (sum_sq / 5000.0).sqrt()
+        };
+        let (a, b) = (spread(0.03), spread(0.06));
+        assert!(a > 1e-4, "the meander moves the interior: {a}");
+        assert!((b / a - 2.0).abs() < 0.1, "{a} {b}");
+    }
+
+    #[test]
+    fn the_diffusion_number_limit_is_where_the_explicit_scheme_goes_wrong() {
+        // Bypass validation: with K·dt·Σ1/h² = 0.55 the grid-scale (checkerboard) modes grow by
+        // up to ≈ |1 − 4·0.55·0.95| ≈ 1.09 per step until the nonlinear advection saturates them
+        // at several m/s; at 0.45 every mode decays and the field stays near the mean.
+        let tunnel = TunnelConfig::default();
+        let base = WindConfig::default();
+        let inv_h2: f64 = base.spacing(&tunnel).iter().map(|h| 1.0 / (h * h)).sum();
+        let dt = 0.01;
+        let run = |number: f64| {
+            let cfg = WindConfig {
+                diffusivity: number / (dt * inv_h2),
+                ..base.clone()
+            };
+            let mut f = field(&cfg, dt, 7);
+            for _ in 0..600 {
+                f.step();
+            }
+            max_deviation(&f, [0.25, 0.0, 0.0])
+        };
+        let (stable, unstable) = (run(0.45), run(0.55));
+        assert!(stable < 0.05, "{stable}");
+        assert!(
+            unstable > 1.0,
+            "unstable setting should go unphysical: {unstable}"
+        );
+        let over = WindConfig {
+            diffusivity: 0.55 / (dt * inv_h2),
+            ..base.clone()
+        };
+        assert!(matches!(
+            over.validate(dt, &tunnel),
+            Err(ScenarioError::Unstable { .. })
+        ));
+        let under = WindConfig {
+            diffusivity: 0.45 / (dt * inv_h2),
+            ..base
+        };
+        under.validate(dt, &tunnel).unwrap();
+    }
 }

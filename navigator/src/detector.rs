@@ -4,14 +4,16 @@
 //! cannot peek at the navigator's phase. The signal is how much of the motion goes upwind:
 //! a surge (exploitation) flies up the wind, a cast (exploration) flies across it, and a hover
 //! barely moves. Two exponentially weighted means with time constant `tau` are kept, of the
-//! upwind speed `u = v·û` and of the speed `|v|`; their ratio `ρ = ū / s̄` is the *upwind
-//! alignment* (1 for a straight surge, ≈ 0 for a crosswind leg, negative when flying downwind).
+//! upwind speed `u = v·û` and of the squared speed `|v|²`; the *upwind alignment*
+//! `ρ = ū / √(q̄)` (mean upwind speed over RMS speed) is 1 for a straight surge, ≈ 0 for a
+//! crosswind leg and negative when flying downwind.
 //!
-//! Hysteresis: the detector enters Exploit when `ρ > exploit_above` and `s̄ > min_speed`, and
-//! goes back to Explore when `ρ < explore_below` or `s̄ < min_speed`, and never switches twice
-//! within `min_dwell` seconds. Comparisons are done as products (`ū > θ·s̄`), so a tick costs
-//! one square root, a handful of multiplies and no division: O(1) time, 9 scalars of state,
-//! no panic path, and the same code runs in `f32` and in fixed point.
+//! Hysteresis: the detector enters Exploit when `ρ > exploit_above` and the RMS speed exceeds
+//! `min_speed`, and goes back to Explore when `ρ < explore_below` or the RMS speed drops below
+//! `min_speed`; it never switches twice within `min_dwell` seconds. Every comparison is done
+//! on squares and products (`ū > 0 ∧ ū² > θ²·q̄`), so a tick costs eight multiplies and no
+//! square root or division: O(1) time, 8 scalars of state, no panic path, and the same code
+//! runs in `f32` and in fixed point.
 
 use crate::{Scalar, Vec3};
 use core::fmt;
@@ -33,7 +35,7 @@ pub struct DetectorConfig {
     pub tau: f32,
     /// Upwind alignment above which Explore switches to Exploit (in `(explore_below, 1]`).
     pub exploit_above: f32,
-    /// Upwind alignment below which Exploit switches to Explore (in `[-1, exploit_above)`).
+    /// Upwind alignment below which Exploit switches to Explore (in `[0, exploit_above)`).
     pub explore_below: f32,
     /// Mean speed below which the motion counts as hovering (Explore), m/s (≥ 0).
     pub min_speed: f32,
@@ -47,7 +49,7 @@ pub struct DetectorConfig {
 impl Default for DetectorConfig {
     fn default() -> Self {
         Self {
-            tau: 0.06,
+            tau: 0.05,
             exploit_above: 0.7,
             explore_below: 0.5,
             min_speed: 0.03,
@@ -64,7 +66,7 @@ pub enum DetectorConfigError {
     Dt(f32),
     /// `tau` is not positive and finite.
     Tau(f32),
-    /// `explore_below < exploit_above` within `[-1, 1]` does not hold.
+    /// `0 <= explore_below < exploit_above <= 1` does not hold.
     Thresholds {
         /// The given `explore_below`.
         explore_below: f32,
@@ -90,7 +92,7 @@ impl fmt::Display for DetectorConfigError {
             } => write!(
                 f,
                 "detector thresholds explore_below = {explore_below}, exploit_above = \
-                 {exploit_above}: need -1 <= explore_below < exploit_above <= 1"
+                 {exploit_above}: need 0 <= explore_below < exploit_above <= 1"
             ),
             Self::MinSpeed(v) => write!(f, "detector.min_speed = {v} m/s: must be >= 0"),
             Self::MinDwell(v) => write!(f, "detector.min_dwell = {v} s: must be >= 0 and finite"),
@@ -106,11 +108,14 @@ impl core::error::Error for DetectorConfigError {}
 pub struct Detector<S> {
     upwind: Vec3<S>,
     alpha: S,
-    exploit_above: S,
-    explore_below: S,
-    min_speed: S,
+    /// `exploit_above²`.
+    exploit_sq: S,
+    /// `explore_below²`.
+    explore_sq: S,
+    /// `min_speed²`.
+    min_speed_sq: S,
     mean_upwind: S,
-    mean_speed: S,
+    mean_speed_sq: S,
     min_dwell_ticks: u16,
     ticks_since_switch: u16,
     phase: EePhase,
@@ -126,7 +131,7 @@ impl<S: Scalar> Detector<S> {
             return Err(DetectorConfigError::Tau(cfg.tau));
         }
         let (lo, hi) = (cfg.explore_below, cfg.exploit_above);
-        if !(-1.0 <= lo && lo < hi && hi <= 1.0) {
+        if !(0.0 <= lo && lo < hi && hi <= 1.0) {
             return Err(DetectorConfigError::Thresholds {
                 explore_below: lo,
                 exploit_above: hi,
@@ -149,11 +154,11 @@ impl<S: Scalar> Detector<S> {
             // The exact discretisation 1 − e^(−dt/τ) needs `exp`; dt/(τ + dt) agrees to first
             // order and stays in (0, 1) for any positive dt and τ.
             alpha: S::from_f32(dt / (cfg.tau + dt)),
-            exploit_above: S::from_f32(hi),
-            explore_below: S::from_f32(lo),
-            min_speed: S::from_f32(cfg.min_speed),
+            exploit_sq: S::from_f32(hi * hi),
+            explore_sq: S::from_f32(lo * lo),
+            min_speed_sq: S::from_f32(cfg.min_speed * cfg.min_speed),
             mean_upwind: S::ZERO,
-            mean_speed: S::ZERO,
+            mean_speed_sq: S::ZERO,
             min_dwell_ticks: (dwell + 0.5) as u16,
             ticks_since_switch: 0,
             phase: EePhase::Explore,
@@ -168,21 +173,21 @@ impl<S: Scalar> Detector<S> {
             return self.phase;
         }
         let a = self.alpha;
-        self.mean_upwind += a * (v.dot(self.upwind) - self.mean_upwind);
-        self.mean_speed += a * (v.norm() - self.mean_speed);
+        let u = v.dot(self.upwind);
+        self.mean_upwind += a * (u - self.mean_upwind);
+        self.mean_speed_sq += a * (v.norm_sq() - self.mean_speed_sq);
         if self.ticks_since_switch < self.min_dwell_ticks {
             return self.phase;
         }
-        let moving = self.mean_speed > self.min_speed;
+        let (u, q) = (self.mean_upwind, self.mean_speed_sq);
+        let moving = q > self.min_speed_sq;
         let next = match self.phase {
-            EePhase::Explore
-                if moving && self.mean_upwind > self.exploit_above * self.mean_speed =>
-            {
+            // ρ > θ with θ ≥ 0  ⇔  ū > 0 ∧ ū² > θ²·q̄.
+            EePhase::Explore if moving && u > S::ZERO && u * u > self.exploit_sq * q => {
                 EePhase::Exploit
             }
-            EePhase::Exploit
-                if !moving || self.mean_upwind < self.explore_below * self.mean_speed =>
-            {
+            // ρ < θ  ⇔  ū ≤ 0 ∨ ū² < θ²·q̄.
+            EePhase::Exploit if !moving || u <= S::ZERO || u * u < self.explore_sq * q => {
                 EePhase::Explore
             }
             p => p,
@@ -232,10 +237,9 @@ mod tests {
         assert_eq!(run(&mut d, Vec3::new(0.3, 0.0, 0.0), 75), EePhase::Explore);
     }
 
-    /// With alpha = dt/(τ+dt) the upwind mean after n surge ticks from rest is
-    /// s·(1 − (1−α)ⁿ) and the speed mean the same, so ρ = 1 at once and the switch waits only
-    /// for s̄ > min_speed: 0.3·(1 − (1−α)ⁿ) > 0.03 ⇔ n > ln(0.9)/ln(1−α) = 0.44 → n = 1, then
-    /// held back by min_dwell = round(0.1·75) = 8 ticks (counted from construction).
+    /// With α = dt/(τ+dt) = (1/75)/(0.05 + 1/75) = 0.21053 and g = 1 − (1−α)ⁿ, after n surge
+    /// ticks at speed s from rest ū = s·g and q̄ = s²·g, so ρ² = g > 0.49 from n = 3 on
+    /// (ln 0.51 / ln(1−α) = 2.85); the dwell, round(0.1·75) = 8 ticks from construction, binds.
     #[test]
     fn switch_time_is_as_computed_by_hand() {
         let mut d = Detector::<f32>::new(&DetectorConfig::default(), DT).unwrap();
@@ -243,9 +247,9 @@ mod tests {
         let ticks: [EePhase; 10] = core::array::from_fn(|_| d.push(surge));
         let first = ticks.iter().position(|&p| p == EePhase::Exploit);
         assert_eq!(first, Some(7)); // the 8th sample
-        // Now a pure crosswind leg at the same speed: ū decays as (1−α)ⁿ·ū₀ while s̄ does not
-        // drop, so ρ ≤ (1−α)ⁿ with α = (1/75)/(0.06 + 1/75) = 0.18182, below 0.5 from n = 4 on.
-        // The dwell (8 ticks since the switch; samples 9 and 10 already counted 2) ends at
+        // Now a pure crosswind leg at the same speed: ū decays as (1−α)ⁿ·ū₀ while q̄ does not
+        // drop, so ρ² ≤ (1−α)²ⁿ·ū₀²/q̄₀ = (1−α)²ⁿ·g₁₀ = 0.9057·(1−α)²ⁿ, below 0.25 from n = 3
+        // on. The dwell (8 ticks since the switch; samples 9 and 10 already counted 2) ends at
         // n = 6, which binds: the switch is at the 6th crosswind sample.
         let cross = Vec3::new(0.0, 0.3, 0.0);
         let back: [EePhase; 10] = core::array::from_fn(|_| d.push(cross));
@@ -277,7 +281,7 @@ mod tests {
             run(&mut d, Vec3::new(f32::NAN, 0.0, f32::INFINITY), 100),
             EePhase::Exploit
         );
-        assert!(d.mean_speed.is_finite() && d.mean_upwind.is_finite());
+        assert!(d.mean_speed_sq.is_finite() && d.mean_upwind.is_finite());
     }
 
     #[test]

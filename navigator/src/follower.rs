@@ -34,17 +34,23 @@ impl<S: Scalar> Follower<S> {
     /// difference too large to measure) is ignored: the velocity is kept.
     pub fn step(&mut self, desired: Vec3<S>) -> Vec3<S> {
         let dv = desired - self.velocity;
-        if dv.is_finite() {
-            let n = dv.norm();
-            if !n.is_finite() {
-                return self.velocity;
-            }
-            self.velocity = if n > self.max_dv {
-                self.velocity + dv.scale(self.max_dv / n)
-            } else {
-                desired
-            };
+        let q = dv.norm_sq();
+        if !q.is_finite() {
+            return self.velocity;
         }
+        let n = q.sqrt();
+        // One Newton step of sqrt(q): never below the true |dv| (AM-GM), whatever the error of
+        // the sqrt backend, so the step below is never longer than `max_dv`.
+        let len = if n > S::ZERO {
+            (n + q / n) * S::from_f32(0.5)
+        } else {
+            n
+        };
+        self.velocity = if len > self.max_dv {
+            self.velocity + dv.scale(self.max_dv / len)
+        } else {
+            desired
+        };
         self.velocity
     }
 

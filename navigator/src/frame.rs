@@ -1,9 +1,12 @@
 //! The wind-aligned frame the navigator steers in, kept from the last good wind reading.
 
+use crate::unit::repair;
 use crate::{Scalar, Vec3};
 
 /// Unit vectors derived from the sensed wind: upwind `u`, horizontal crosswind `c` (⟂ wind) and
 /// `n` (⟂ wind and `c`, pointing up). For a wind along +x: `u = −x`, `c = +y`, `n = +z`.
+/// With an approximate `sqrt` backend each normalisation is followed by a Newton step
+/// ([`repair`]) so that the frame stays orthonormal to ~1e-5.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct WindFrame<S> {
     /// Unit vector against the last good wind.
@@ -21,11 +24,12 @@ impl<S: Scalar> WindFrame<S> {
         }
     }
 
-    /// Takes a new wind reading; zero, tiny or non-finite readings leave the frame unchanged.
+    /// Takes a new wind reading; zero, tiny, non-finite or overflowing (`|w|²` infinite) readings
+    /// leave the frame unchanged.
     #[inline]
     pub fn update(&mut self, wind: Vec3<S>) {
         if let Some(u) = (-wind).normalized() {
-            self.upwind = u;
+            self.upwind = repair(u);
         }
     }
 
@@ -34,7 +38,7 @@ impl<S: Scalar> WindFrame<S> {
     #[inline]
     pub fn refresh_cross(&mut self) {
         if let Some(c) = Vec3::new(self.upwind.y, -self.upwind.x, S::ZERO).normalized() {
-            self.cross = c;
+            self.cross = repair(c);
         }
     }
 

@@ -22,6 +22,7 @@ pub mod vec3;
 mod frame;
 mod plan;
 mod trig;
+mod unit;
 
 pub use config::{CastMode, ConfigError, NavigatorConfig, SurgeMode, WaitMode};
 pub use detector::{Detector, DetectorConfig, DetectorConfigError, EePhase};

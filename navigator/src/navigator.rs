@@ -4,6 +4,7 @@ use crate::config::{ConfigError, NavigatorConfig};
 use crate::frame::WindFrame;
 use crate::plan::{CastPlan, Plan, Rot, Schedule, SurgePlan, WaitPlan};
 use crate::trig::cos_sin;
+use crate::unit::{at_most_unit, toward_unit};
 use crate::{Command, Phase, Scalar, Sense, Vec3};
 use rand_core::RngCore;
 
@@ -97,8 +98,11 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
             Phase::Exploit => self.surge_direction(sense.odor),
             Phase::Explore => self.cast_direction(),
         };
+        // Directions are unit vectors up to the backend's error (an approximate sqrt, or a
+        // saturated |wind|² in fixed point); a Newton length step when too long guarantees
+        // `|velocity| ≤ speed` whatever that error.
         Command {
-            velocity: direction.scale(self.plan.speed),
+            velocity: at_most_unit(direction).scale(self.plan.speed),
             phase,
         }
     }
@@ -202,7 +206,7 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
                 }
             };
         }
-        self.leg_left -= 1;
+        self.leg_left = self.leg_left.saturating_sub(1);
         self.frame.refresh_cross();
         let vert = if self.leg_index & 2 == 0 {
             self.plan.leg_vert
@@ -232,11 +236,8 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
                     h.x * sin + h.y * rot.cos,
                     S::ZERO,
                 );
-                // One Newton step toward unit length (no sqrt, no division): keeps |h| at 1
-                // to rounding however long the walk lasts.
-                let half = S::from_f32(0.5);
-                let k = S::from_f32(1.5) - half * turned.norm_sq();
-                self.heading = turned.scale(k);
+                // Keeps |h| at 1 to rounding however long the walk lasts.
+                self.heading = toward_unit(turned);
                 self.heading
             }
         }

@@ -39,6 +39,18 @@ pub trait Scalar:
     /// `false` for NaN and infinities (always `true` for fixed point).
     fn is_finite(self) -> bool;
 
+    /// `1/√self` for `self > 0` (used to normalise vectors); `0` otherwise. The default is
+    /// `ONE / sqrt(self)`; fixed point overrides it with a division-free Newton iteration.
+    #[inline]
+    fn recip_sqrt(self) -> Self {
+        let r = self.sqrt();
+        if r > Self::ZERO {
+            Self::ONE / r
+        } else {
+            Self::ZERO
+        }
+    }
+
     /// The smaller of two values (`self` if they compare unordered).
     #[inline]
     fn min(self, other: Self) -> Self {

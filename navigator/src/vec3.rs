@@ -72,9 +72,10 @@ impl<S: Scalar> Vec3<S> {
         if !self.is_finite() {
             return None;
         }
-        let n = self.norm();
-        if n > S::from_f32(1e-6) && n.is_finite() {
-            Some(self.scale(S::ONE / n))
+        // |v| > 1e-6 ⇔ |v|² > 1e-12; one reciprocal square root instead of a root and a divide.
+        let q = self.norm_sq();
+        if q > S::from_f32(1e-12) && q.is_finite() {
+            Some(self.scale(q.recip_sqrt()))
         } else {
             None
         }

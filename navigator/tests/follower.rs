@@ -1,5 +1,8 @@
 //! The bounded-acceleration follower never changes velocity by more than `a_max·dt` per tick.
 
+mod common;
+
+use common::{LEN_TOL, norm};
 use mothnav_navigator::{Follower, Vec3};
 use proptest::prelude::*;
 
@@ -16,14 +19,14 @@ proptest! {
         targets in proptest::collection::vec(target(), 1..300),
     ) {
         let mut f = Follower::<f32>::new(a_max, dt).unwrap();
-        let bound = a_max * dt * (1.0 + 1e-5);
+        let bound = f64::from(a_max * dt) * (1.0 + 1e-5);
         for d in targets {
             let before = f.velocity();
             let after = f.step(d);
             prop_assert!(after.is_finite());
             prop_assert_eq!(after, f.velocity());
-            prop_assert!((after - before).norm() <= bound, "|dv| = {} > {}", (after - before).norm(), bound);
-            if d.is_finite() && (d - before).norm() <= a_max * dt {
+            prop_assert!(norm(after - before) <= bound, "|dv| = {} > {}", norm(after - before), bound);
+            if d.is_finite() && norm(d - before) <= f64::from(a_max * dt) * (1.0 - LEN_TOL) {
                 prop_assert_eq!(after, d, "a reachable target is reached");
             }
         }
@@ -32,20 +35,26 @@ proptest! {
 
 #[test]
 fn reaches_a_target_in_distance_over_a_max_dt_ticks() {
-    // From rest to |v| = 0.5 m/s with a_max = 2 m/s², dt = 0.01 s: 0.02 m/s per tick, 25 ticks.
+    // From rest to |v| = 0.5 m/s with a_max = 2 m/s², dt = 0.01 s: 0.02 m/s per tick, 25 ticks
+    // (a step may fall short by the sqrt backend's error: LEN_TOL of a step).
     let mut f = Follower::<f32>::new(2.0, 0.01).unwrap();
     let d = Vec3::new(0.3, 0.4, 0.0);
     for k in 1..=24 {
         let v = f.step(d);
-        assert!((v.norm() - 0.02 * k as f32).abs() < 1e-5, "tick {k}: {v:?}");
+        let tol = 1e-5 + LEN_TOL * 0.02 * f64::from(k);
+        assert!(
+            (norm(v) - 0.02 * f64::from(k)).abs() < tol,
+            "tick {k}: {v:?}"
+        );
         assert!(
             (v.x / v.y - 0.75).abs() < 1e-5,
             "moves straight toward the target"
         );
     }
     let v = f.step(d);
-    assert!((v - d).norm() < 1e-6);
-    assert_eq!(f.step(d), d);
+    assert!(norm(v - d) < 1e-6 + LEN_TOL * 0.5);
+    let v = f.step(d);
+    assert_eq!(v, d, "at most one tick late");
 }
 
 #[test]

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::nav;
+use common::{nav, norm};
 use mothnav_navigator::{
     CastMode, NavigatorConfig, Phase, Preset, Sense, SurgeMode, Vec3, WaitMode,
 };
@@ -119,13 +119,9 @@ fn check(
             c.velocity,
             sense
         );
-        let limit = cfg.speed * (1.0 + 1e-6);
-        prop_assert!(
-            c.velocity.norm() <= limit,
-            "|v| = {} > {}",
-            c.velocity.norm(),
-            cfg.speed
-        );
+        let speed = norm(c.velocity);
+        let limit = f64::from(cfg.speed) * (1.0 + 1e-6);
+        prop_assert!(speed <= limit, "|v| = {} > {}", speed, cfg.speed);
         prop_assert_eq!(c.phase == Phase::Wait, !detected);
         prop_assert_eq!(c.phase, n.phase());
         if sense.odor {

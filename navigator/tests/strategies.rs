@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{Nav, angle, nav, run, run_lengths, tunnel_wind};
+use common::{ANGLE_TOL, LEN_TOL, Nav, angle, dot, nav, norm, run, run_lengths, tunnel_wind};
 use mothnav_navigator::{
     CastMode, Command, NavigatorConfig, Phase, Preset, Sense, SurgeMode, Vec3, WaitMode,
 };
@@ -54,8 +54,8 @@ proptest! {
         let mut n = nav(&cfg, DT, 1);
         for c in run(&mut n, 5, true, wind) {
             prop_assert_eq!(c.phase, Phase::Exploit);
-            prop_assert!(angle(c.velocity, -wind) < 1e-3, "{:?} vs wind {:?}", c.velocity, wind);
-            prop_assert!((c.velocity.norm() - 0.5).abs() < 1e-5);
+            prop_assert!(angle(c.velocity, -wind) < ANGLE_TOL, "{:?} vs wind {:?}", c.velocity, wind);
+            prop_assert!((norm(c.velocity) - 0.5).abs() < 0.5 * LEN_TOL);
         }
     }
 
@@ -66,13 +66,13 @@ proptest! {
         cfg.surge = SurgeMode::UpwindAngle { beta };
         let mut n = nav(&cfg, DT, 2);
         let c = run(&mut n, 1, true, wind)[0];
-        prop_assert!((angle(c.velocity, -wind) - beta).abs() < 2e-3);
+        prop_assert!((angle(c.velocity, -wind) - f64::from(beta)).abs() < 2.0 * ANGLE_TOL);
         // Turned within the plane of upwind and the horizontal crosswind: no part along
         // (ẑ × wind) × wind, the "up" direction of the wind frame.
         let cross = Vec3::new(-wind.y, wind.x, 0.0);
-        if cross.norm() > 1e-2 {
+        if norm(cross) > 1e-2 {
             let up = cross.cross(-wind);
-            prop_assert!(c.velocity.dot(up).abs() / up.norm() < 1e-4);
+            prop_assert!(dot(c.velocity, up).abs() / norm(up) < 1e-4);
         }
     }
 
@@ -85,8 +85,8 @@ proptest! {
         run(&mut n, 3, true, wind);
         let cmds = run(&mut n, 200, false, wind);
         for c in cmds.iter().filter(|c| c.phase == Phase::Explore) {
-            prop_assert!(c.velocity.dot(wind).abs() / wind.norm() < 1e-4);
-            prop_assert!((c.velocity.norm() - 0.5).abs() < 1e-5);
+            prop_assert!(dot(c.velocity, wind).abs() / norm(wind) < 1e-4);
+            prop_assert!((norm(c.velocity) - 0.5).abs() < 0.5 * LEN_TOL);
         }
     }
 }
@@ -136,7 +136,7 @@ fn zigzag_legs_flip_after_the_leg_time() {
     assert_eq!(run_lengths(&cast_sides(&cmds)), vec![30; 6]);
     for c in cmds.iter().filter(|c| c.phase == Phase::Explore) {
         assert!(c.velocity.x.abs() < 1e-6 && c.velocity.z.abs() < 1e-6);
-        assert!((c.velocity.y.abs() - 0.5).abs() < 1e-6);
+        assert!((f64::from(c.velocity.y.abs()) - 0.5).abs() < 0.5 * LEN_TOL);
     }
 }
 
@@ -156,9 +156,9 @@ fn cast_vertical_pattern_climbs_two_legs_then_descends_two() {
     assert_eq!(run_lengths(&up), vec![60, 60, 60, 60]);
     assert!(up[0], "the first two legs climb");
     for v in &explore {
-        assert!((v.z.abs() / v.y.abs() - 0.5).abs() < 1e-5);
+        assert!((f64::from(v.z.abs() / v.y.abs()) - 0.5).abs() < ANGLE_TOL);
         assert!(v.x.abs() < 1e-6);
-        assert!((v.norm() - 0.5).abs() < 1e-6);
+        assert!((norm(*v) - 0.5).abs() < 0.5 * LEN_TOL);
     }
 }
 
@@ -253,12 +253,15 @@ fn li_constant_surges_upwind_on_odor_and_at_beta_while_holding() {
     cfg.surge = SurgeMode::LiConstant { beta: 1.0 };
     let mut n = nav(&cfg, DT, 13);
     let on = run(&mut n, 3, true, tunnel_wind());
-    assert!(on.iter().all(|c| angle(c.velocity, -tunnel_wind()) < 1e-6));
+    assert!(
+        on.iter()
+            .all(|c| angle(c.velocity, -tunnel_wind()) < ANGLE_TOL)
+    );
     let off = run(&mut n, 20, false, tunnel_wind());
     assert!(off.iter().all(|c| c.phase == Phase::Exploit));
     assert!(
         off.iter()
-            .all(|c| (angle(c.velocity, -tunnel_wind()) - 1.0).abs() < 1e-5)
+            .all(|c| (angle(c.velocity, -tunnel_wind()) - 1.0).abs() < ANGLE_TOL)
     );
 }
 
@@ -276,16 +279,23 @@ fn li_progressive_widens_the_angle_with_time_since_detection() {
     let mut n = nav(&cfg, DT, 14);
     let on = run(&mut n, 1, true, tunnel_wind());
     let off = run(&mut n, 20, false, tunnel_wind());
-    let degrees: Vec<i32> = on
+    // Ticks since detection: 0 (odor), 1..=20.
+    let mut want = vec![10.0f64; 5];
+    want.extend([65.0; 7]);
+    want.extend([80.0; 9]);
+    let got: Vec<f64> = on
         .iter()
         .chain(&off)
-        .map(|c| angle(c.velocity, -tunnel_wind()).to_degrees().round() as i32)
+        .map(|c| angle(c.velocity, -tunnel_wind()))
         .collect();
-    // Ticks since detection: 0 (odor), 1..=20.
-    let mut want = vec![10; 5];
-    want.extend([65; 7]);
-    want.extend([80; 9]);
-    assert_eq!(degrees, want);
+    assert_eq!(got.len(), want.len());
+    for (tick, (g, w)) in got.iter().zip(&want).enumerate() {
+        assert!(
+            (g - w.to_radians()).abs() < ANGLE_TOL,
+            "tick {tick}: {} deg",
+            g.to_degrees()
+        );
+    }
 }
 
 #[test]
@@ -352,8 +362,8 @@ fn crosswind_wait_flies_perpendicular_to_the_wind() {
     let wind = Vec3::new(0.2, 0.15, 0.0);
     for c in run(&mut n, 50, false, wind) {
         assert_eq!(c.phase, Phase::Wait);
-        assert!(c.velocity.dot(wind).abs() < 1e-6 && c.velocity.z == 0.0);
-        assert!((c.velocity.norm() - 0.5).abs() < 1e-6);
+        assert!(dot(c.velocity, wind).abs() < 1e-6 && c.velocity.z == 0.0);
+        assert!((norm(c.velocity) - 0.5).abs() < 0.5 * LEN_TOL);
     }
 }
 
@@ -374,11 +384,14 @@ fn random_walk_turns_by_a_fixed_step_and_decorrelates_as_cos_delta_to_the_n() {
         let cmds = run(&mut n, steps + 1, false, tunnel_wind());
         for pair in cmds.windows(2) {
             let turn = angle(pair[0].velocity, pair[1].velocity);
-            assert!((turn - delta).abs() < 1e-3, "turn {turn} vs {delta}");
+            assert!(
+                (turn - f64::from(delta)).abs() < ANGLE_TOL,
+                "turn {turn} vs {delta}"
+            );
         }
         let last = cmds[steps].velocity;
-        assert!((last.norm() - 0.5).abs() < 1e-5 && last.z == 0.0);
-        sum += f64::from(cmds[0].velocity.dot(last) / 0.25);
+        assert!((norm(last) - 0.5).abs() < 0.5 * LEN_TOL && last.z == 0.0);
+        sum += dot(cmds[0].velocity, last) / 0.25;
     }
     // The first command already turned once, so n = steps turns separate cmds[0] and the last.
     let want = f64::from(delta).cos().powi(steps as i32);
@@ -398,14 +411,17 @@ fn random_walk_heading_stays_unit_for_a_long_wait() {
     };
     let mut n = nav(&cfg, DT, 19);
     let cmds = run(&mut n, 200_000, false, tunnel_wind());
-    assert!(cmds.iter().all(|c| (c.velocity.norm() - 0.5).abs() < 1e-5));
+    assert!(
+        cmds.iter()
+            .all(|c| (norm(c.velocity) - 0.5).abs() < 0.5 * LEN_TOL)
+    );
 }
 
 #[test]
 fn same_seed_same_commands() {
     for preset in Preset::ALL {
         let cfg = NavigatorConfig::preset(preset);
-        let pattern = |t: usize| (t / 37) % 3 == 0;
+        let pattern = |t: usize| (t / 37).is_multiple_of(3);
         let drive = |seed| {
             let mut n = nav(&cfg, 1.0 / 75.0, seed);
             (0..2000)

@@ -1,5 +1,12 @@
 //! One module per subcommand.
 
+pub mod eer;
+pub mod fit;
+pub mod segment;
+pub mod compete;
+pub mod simulate;
+pub mod study;
+
 /// `mothnav defaults`.
 pub fn defaults() -> anyhow::Result<()> {
     Ok(())

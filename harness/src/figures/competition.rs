@@ -14,8 +14,8 @@ pub struct BarSeries {
     pub colour: RGBColor,
     /// Bar height per group.
     pub values: Vec<f64>,
-    /// Half-length of an error bar per group (empty: none).
-    pub errors: Vec<f64>,
+    /// Error bar per group as (lower, upper) ends, e.g. a confidence interval (empty: none).
+    pub intervals: Vec<(f64, f64)>,
 }
 
 /// A grouped bar chart.
@@ -44,8 +44,13 @@ impl Figure for CompetitionChart {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let n = self.groups.len().max(1);
-        let tops = self.series.iter().flat_map(|s| s.values.iter().enumerate().map(|(i, v)| v + s.errors.get(i).copied().unwrap_or(0.0)));
-        let y_max = tops.fold(0.0, f64::max).max(1e-9) * 1.25;
+        let tops = self.series.iter().flat_map(|s| {
+            s.values
+                .iter()
+                .chain(s.intervals.iter().map(|i| &i.1))
+                .copied()
+        });
+        let y_max = tops.fold(0.0, f64::max).max(1e-9) * 1.12;
         let mut chart = ChartBuilder::on(root)
             .caption(&self.title, text(24))
             .margin(15)
@@ -59,7 +64,11 @@ impl Figure for CompetitionChart {
             .x_labels(n)
             .x_label_formatter(&move |x| {
                 let i = x.round();
-                if (x - i).abs() < 1e-6 && i >= 0.0 { groups.get(i as usize).cloned().unwrap_or_default() } else { String::new() }
+                if (x - i).abs() < 1e-6 && i >= 0.0 {
+                    groups.get(i as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
             })
             .x_desc("strategy")
             .y_desc(&self.y_label)
@@ -72,12 +81,22 @@ impl Figure for CompetitionChart {
             let colour = s.colour;
             let left = |g: usize| g as f64 - 0.4 + s_idx as f64 * width;
             chart
-                .draw_series(s.values.iter().enumerate().map(|(g, &v)| Rectangle::new([(left(g) + 0.05 * width, 0.0), (left(g) + 0.95 * width, v)], colour.filled())))?
+                .draw_series(s.values.iter().enumerate().map(|(g, &v)| {
+                    Rectangle::new(
+                        [(left(g) + 0.05 * width, 0.0), (left(g) + 0.95 * width, v)],
+                        colour.filled(),
+                    )
+                }))?
                 .label(&s.label)
-                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 16, y + 6)], colour.filled()));
-            for (g, (&v, &e)) in s.values.iter().zip(&s.errors).enumerate() {
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 16, y + 6)], colour.filled())
+                });
+            for (g, &(lo, hi)) in s.intervals.iter().enumerate() {
                 let c = left(g) + 0.5 * width;
-                chart.draw_series(std::iter::once(PathElement::new(vec![(c, (v - e).max(0.0)), (c, v + e)], BLACK.stroke_width(2))))?;
+                chart.draw_series(std::iter::once(PathElement::new(
+                    vec![(c, lo), (c, hi)],
+                    BLACK.stroke_width(2),
+                )))?;
             }
         }
         chart
@@ -102,10 +121,24 @@ mod tests {
             name: "competition".into(),
             title: "Strategy competition".into(),
             y_label: "success rate (share of flights)".into(),
-            groups: vec!["liberzon".into(), "benelli".into(), "carde_final_sweeps".into()],
+            groups: vec![
+                "liberzon".into(),
+                "benelli".into(),
+                "carde_final_sweeps".into(),
+            ],
             series: vec![
-                BarSeries { label: "undisturbed".into(), colour: RGBColor(31, 119, 180), values: vec![0.8, 0.7, 0.5], errors: vec![0.05, 0.04, 0.06] },
-                BarSeries { label: "disturbed".into(), colour: RGBColor(166, 86, 40), values: vec![0.6, 0.65, 0.4], errors: vec![] },
+                BarSeries {
+                    label: "undisturbed".into(),
+                    colour: RGBColor(31, 119, 180),
+                    values: vec![0.8, 0.7, 0.5],
+                    intervals: vec![(0.75, 0.85), (0.66, 0.74), (0.44, 0.56)],
+                },
+                BarSeries {
+                    label: "disturbed".into(),
+                    colour: RGBColor(166, 86, 40),
+                    values: vec![0.6, 0.65, 0.4],
+                    intervals: vec![],
+                },
             ],
         };
         let r = render(&fig).unwrap();

@@ -38,20 +38,37 @@ impl Figure for EerCurve {
             .axis_desc_style(text(18))
             .draw()?;
         for condition in Condition::ALL {
-            let mut rows: Vec<&CurveRow> = self.rows.iter().filter(|r| r.condition == condition).collect();
+            let mut rows: Vec<&CurveRow> = self
+                .rows
+                .iter()
+                .filter(|r| r.condition == condition)
+                .collect();
             if rows.is_empty() {
                 continue;
             }
             rows.sort_by(|a, b| a.distance_m.total_cmp(&b.distance_m));
             let colour = condition_colour(condition);
-            let upper = rows.iter().map(|r| (r.distance_m, (r.eer_mean + r.eer_std).min(1.0)));
-            let lower = rows.iter().rev().map(|r| (r.distance_m, (r.eer_mean - r.eer_std).max(0.0)));
-            chart.draw_series(std::iter::once(Polygon::new(upper.chain(lower).collect::<Vec<_>>(), colour.mix(0.2).filled())))?;
+            let upper = rows
+                .iter()
+                .map(|r| (r.distance_m, (r.eer_mean + r.eer_std).min(1.0)));
+            let lower = rows
+                .iter()
+                .rev()
+                .map(|r| (r.distance_m, (r.eer_mean - r.eer_std).max(0.0)));
+            chart.draw_series(std::iter::once(Polygon::new(
+                upper.chain(lower).collect::<Vec<_>>(),
+                colour.mix(0.2).filled(),
+            )))?;
             let n = rows.iter().map(|r| r.n_flights).max().unwrap_or(0);
             chart
-                .draw_series(LineSeries::new(rows.iter().map(|r| (r.distance_m, r.eer_mean)), colour.stroke_width(3)))?
+                .draw_series(LineSeries::new(
+                    rows.iter().map(|r| (r.distance_m, r.eer_mean)),
+                    colour.stroke_width(3),
+                ))?
                 .label(format!("{condition} (mean ± std, up to {n} flights)"))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
+                });
         }
         chart
             .configure_series_labels()
@@ -76,12 +93,26 @@ mod tests {
             .flat_map(|&c| {
                 (1..=40).map(move |j| {
                     let d = j as f64 * 0.05;
-                    let lift = if c == Condition::Disturbed && d < 0.6 { 0.1 } else { 0.0 };
-                    CurveRow { condition: c, distance_m: d, eer_mean: 0.2 + 0.2 * d + lift, eer_std: 0.1, n_flights: 50 }
+                    let lift = if c == Condition::Disturbed && d < 0.6 {
+                        0.1
+                    } else {
+                        0.0
+                    };
+                    CurveRow {
+                        condition: c,
+                        distance_m: d,
+                        eer_mean: 0.2 + 0.2 * d + lift,
+                        eer_std: 0.1,
+                        n_flights: 50,
+                    }
                 })
             })
             .collect();
-        let fig = EerCurve { name: "eer".into(), title: "EER vs distance".into(), rows };
+        let fig = EerCurve {
+            name: "eer".into(),
+            title: "EER vs distance".into(),
+            rows,
+        };
         let r = render(&fig).unwrap();
         assert_valid(&r, fig.size());
         assert!(r.svg.contains("disturbed (mean ± std, up to 50 flights)"));

@@ -45,12 +45,22 @@ impl Figure for EerHistogram {
         let root = root.titled(&self.title, text(26))?;
         let panels = root.split_evenly((1, self.samples.len().max(1)));
         let width = 1.0 / BINS as f64;
-        let y_max = self.samples.iter().flat_map(|(_, v)| counts(v)).max().unwrap_or(1).max(1) as f64 * 1.15;
+        let y_max = self
+            .samples
+            .iter()
+            .flat_map(|(_, v)| counts(v))
+            .max()
+            .unwrap_or(1)
+            .max(1) as f64
+            * 1.15;
         for ((condition, values), area) in self.samples.iter().zip(panels.iter()) {
             let colour = condition_colour(*condition);
             let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
             let mut chart = ChartBuilder::on(area)
-                .caption(format!("{condition}: {} flights, mean {mean:.3}", values.len()), text(20))
+                .caption(
+                    format!("{condition}: {} flights, mean {mean:.3}", values.len()),
+                    text(20),
+                )
                 .margin(12)
                 .x_label_area_size(50)
                 .y_label_area_size(60)
@@ -59,14 +69,23 @@ impl Figure for EerHistogram {
                 .configure_mesh()
                 .x_desc("per-flight mean EER")
                 .y_desc("number of flights")
+                .y_label_formatter(&|v| format!("{v:.0}"))
                 .label_style(text(16))
                 .axis_desc_style(text(18))
                 .draw()?;
             let bars = counts(values).into_iter().enumerate().map(|(i, c)| {
                 let x0 = i as f64 * width;
-                Rectangle::new([(x0, 0.0), (x0 + width, f64::from(c))], colour.mix(0.55).filled())
+                Rectangle::new(
+                    [(x0, 0.0), (x0 + width, f64::from(c))],
+                    colour.mix(0.55).filled(),
+                )
             });
-            chart.draw_series(bars)?.label("flights").legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], colour.mix(0.55).filled()));
+            chart
+                .draw_series(bars)?
+                .label("flights")
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 15, y + 5)], colour.mix(0.55).filled())
+                });
             if let Some(kde) = Kde::silverman(values) {
                 // Density scaled to counts per bin so the curve overlays the bars.
                 let scale = values.len() as f64 * width;
@@ -76,8 +95,13 @@ impl Figure for EerHistogram {
                 });
                 chart
                     .draw_series(LineSeries::new(curve, BLACK.stroke_width(2)))?
-                    .label(format!("Gaussian KDE (Silverman h = {:.3})", kde.bandwidth()))
-                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+                    .label(format!(
+                        "Gaussian KDE (Silverman h = {:.3})",
+                        kde.bandwidth()
+                    ))
+                    .legend(|(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2))
+                    });
             }
             chart
                 .configure_series_labels()
@@ -100,12 +124,30 @@ mod tests {
     fn bins_count_by_hand_and_figure_is_valid() {
         let c = counts(&[0.0, 0.049, 0.05, 0.5, 1.0, 1.5, -0.1]);
         assert_eq!((c[0], c[1], c[10], c[19]), (2, 1, 1, 1));
-        assert_eq!(c.iter().sum::<u32>(), 5, "out-of-range values are not counted");
+        assert_eq!(
+            c.iter().sum::<u32>(),
+            5,
+            "out-of-range values are not counted"
+        );
         let samples = vec![
-            (Condition::Undisturbed, (0..80).map(|i| 0.3 + 0.1 * ((i * 37 % 80) as f64 / 80.0)).collect()),
-            (Condition::Disturbed, (0..60).map(|i| 0.35 + 0.2 * ((i * 13 % 60) as f64 / 60.0)).collect()),
+            (
+                Condition::Undisturbed,
+                (0..80)
+                    .map(|i| 0.3 + 0.1 * ((i * 37 % 80) as f64 / 80.0))
+                    .collect(),
+            ),
+            (
+                Condition::Disturbed,
+                (0..60)
+                    .map(|i| 0.35 + 0.2 * ((i * 13 % 60) as f64 / 60.0))
+                    .collect(),
+            ),
         ];
-        let fig = EerHistogram { name: "hist".into(), title: "Per-flight mean EER".into(), samples };
+        let fig = EerHistogram {
+            name: "hist".into(),
+            title: "Per-flight mean EER".into(),
+            samples,
+        };
         let r = render(&fig).unwrap();
         assert_valid(&r, fig.size());
     }

@@ -21,7 +21,10 @@ impl Kde {
         let mean = data.iter().sum::<f64>() / n;
         let sd = (data.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1.0)).sqrt();
         let bandwidth = sd * (0.75 * n).powf(-0.2);
-        (bandwidth > 0.0 && bandwidth.is_finite()).then(|| Self { data: data.to_vec(), bandwidth })
+        (bandwidth > 0.0 && bandwidth.is_finite()).then(|| Self {
+            data: data.to_vec(),
+            bandwidth,
+        })
     }
 
     /// The kernel's standard deviation.
@@ -32,7 +35,11 @@ impl Kde {
     /// The estimated probability density at `x`.
     pub fn density(&self, x: f64) -> f64 {
         let norm = 1.0 / (self.bandwidth * (std::f64::consts::TAU).sqrt() * self.data.len() as f64);
-        self.data.iter().map(|v| (-0.5 * ((x - v) / self.bandwidth).powi(2)).exp()).sum::<f64>() * norm
+        self.data
+            .iter()
+            .map(|v| (-0.5 * ((x - v) / self.bandwidth).powi(2)).exp())
+            .sum::<f64>()
+            * norm
     }
 }
 
@@ -45,8 +52,17 @@ mod tests {
     fn matches_scipy_gaussian_kde_silverman() {
         let kde = Kde::silverman(&[0.31, 0.42, 0.42, 0.18, 0.55, 0.61, 0.29, 0.35]).unwrap();
         assert!((kde.bandwidth() - 0.09808061462786168).abs() < 1e-12);
-        for (x, want) in [(0.0, 0.10522589938982323), (0.3, 2.2028904659740327), (0.45, 2.0389512230280356), (0.8, 0.09818651063894082)] {
-            assert!((kde.density(x) - want).abs() < 1e-12, "density({x}) = {}", kde.density(x));
+        for (x, want) in [
+            (0.0, 0.10522589938982323),
+            (0.3, 2.2028904659740327),
+            (0.45, 2.0389512230280356),
+            (0.8, 0.09818651063894082),
+        ] {
+            assert!(
+                (kde.density(x) - want).abs() < 1e-12,
+                "density({x}) = {}",
+                kde.density(x)
+            );
         }
     }
 

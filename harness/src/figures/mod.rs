@@ -19,6 +19,7 @@ pub use phase_track::PhaseTrack;
 pub use plume_slice::PlumeSlice;
 
 use crate::condition::Condition;
+use crate::eer::EerAnalysis;
 use crate::output::Staged;
 use mothnav_navigator::Phase;
 use plotters::coord::Shift;
@@ -86,7 +87,10 @@ fn register_font() {
 pub fn render(figure: &impl Figure) -> Result<Rendered, FigureError> {
     register_font();
     let name = figure.name().to_string();
-    let fail = |what: &str, e: &dyn std::fmt::Display| FigureError { name: name.clone(), message: format!("{what}: {e}") };
+    let fail = |what: &str, e: &dyn std::fmt::Display| FigureError {
+        name: name.clone(),
+        message: format!("{what}: {e}"),
+    };
     let (w, h) = figure.size();
 
     let mut svg = String::new();
@@ -105,9 +109,47 @@ pub fn render(figure: &impl Figure) -> Result<Rendered, FigureError> {
         root.present().map_err(|e| fail("png", &e))?;
     }
     let mut png = Vec::new();
-    image::ImageEncoder::write_image(image::codecs::png::PngEncoder::new(&mut png), &rgb, w, h, image::ColorType::Rgb8)
-        .map_err(|e| fail("png encoding", &e))?;
+    image::ImageEncoder::write_image(
+        image::codecs::png::PngEncoder::new(&mut png),
+        &rgb,
+        w,
+        h,
+        image::ColorType::Rgb8,
+    )
+    .map_err(|e| fail("png encoding", &e))?;
     Ok(Rendered { name, svg, png })
+}
+
+/// The EER figures of an analysis: `eer_vs_distance` (Fig. 4) and `eer_histogram` (Fig. 5).
+pub fn eer_figures(a: &EerAnalysis, what: &str) -> Result<Vec<Rendered>, FigureError> {
+    let curve = EerCurve {
+        name: "eer_vs_distance".into(),
+        title: format!(
+            "{what}: exploration rate vs distance (±{} m annuli)",
+            a.config.half_width_m
+        ),
+        rows: a.curve.clone(),
+    };
+    let samples = Condition::ALL
+        .iter()
+        .map(|&c| {
+            (
+                c,
+                a.flights
+                    .iter()
+                    .filter(|f| f.condition == c)
+                    .filter_map(|f| f.mean_eer)
+                    .collect::<Vec<f64>>(),
+            )
+        })
+        .filter(|(_, v)| !v.is_empty())
+        .collect();
+    let hist = EerHistogram {
+        name: "eer_histogram".into(),
+        title: format!("{what}: per-flight mean EER"),
+        samples,
+    };
+    Ok(vec![render(&curve)?, render(&hist)?])
 }
 
 /// Colour of a flow condition: undisturbed blue, disturbed brown (as the paper's Fig. 5).
@@ -145,17 +187,38 @@ pub(crate) mod tests {
     /// Checks that a rendered figure is a decodable PNG of the stated size and a parseable SVG
     /// document with an `<svg>` root and drawn content.
     pub(crate) fn assert_valid(r: &Rendered, size: (u32, u32)) {
-        assert!(r.png.starts_with(b"\x89PNG\r\n\x1a\n"), "{}: no PNG signature", r.name);
-        let img = image::load_from_memory_with_format(&r.png, image::ImageFormat::Png).expect("PNG decodes");
+        assert!(
+            r.png.starts_with(b"\x89PNG\r\n\x1a\n"),
+            "{}: no PNG signature",
+            r.name
+        );
+        let img = image::load_from_memory_with_format(&r.png, image::ImageFormat::Png)
+            .expect("PNG decodes");
         assert_eq!((img.width(), img.height()), size);
         let rgb = img.to_rgb8();
         let non_white = rgb.pixels().filter(|p| p.0 != [255, 255, 255]).count();
-        assert!(non_white > 1000, "{}: PNG nearly blank ({non_white} drawn pixels)", r.name);
+        assert!(
+            non_white > 1000,
+            "{}: PNG nearly blank ({non_white} drawn pixels)",
+            r.name
+        );
         let doc = roxmltree::Document::parse(&r.svg).expect("SVG is well-formed XML");
         assert_eq!(doc.root_element().tag_name().name(), "svg");
-        let drawn = doc.descendants().filter(|n| matches!(n.tag_name().name(), "polyline" | "rect" | "circle" | "polygon" | "path")).count();
+        let drawn = doc
+            .descendants()
+            .filter(|n| {
+                matches!(
+                    n.tag_name().name(),
+                    "polyline" | "rect" | "circle" | "polygon" | "path"
+                )
+            })
+            .count();
         assert!(drawn > 5, "{}: SVG has only {drawn} shapes", r.name);
-        assert!(doc.descendants().any(|n| n.tag_name().name() == "text"), "{}: SVG has no text", r.name);
+        assert!(
+            doc.descendants().any(|n| n.tag_name().name() == "text"),
+            "{}: SVG has no text",
+            r.name
+        );
     }
 
     #[test]

@@ -70,17 +70,29 @@ impl Figure for PlumeSlice {
             .axis_desc_style(text(18))
             .draw()?;
         let max = self.values.iter().copied().fold(0.0, f64::max);
-        let (hx, hy) = ((x1 - x0) / self.nx.max(1) as f64, (y1 - y0) / self.ny.max(1) as f64);
+        let (hx, hy) = (
+            (x1 - x0) / self.nx.max(1) as f64,
+            (y1 - y0) / self.ny.max(1) as f64,
+        );
         let cells = self.values.iter().enumerate().map(|(k, &c)| {
             let (i, j) = ((k % self.nx.max(1)) as f64, (k / self.nx.max(1)) as f64);
             let colour = ViridisRGB::get_color(Self::level(c, max));
-            Rectangle::new([(x0 + i * hx, y0 + j * hy), (x0 + (i + 1.0) * hx, y0 + (j + 1.0) * hy)], colour.filled())
+            Rectangle::new(
+                [
+                    (x0 + i * hx, y0 + j * hy),
+                    (x0 + (i + 1.0) * hx, y0 + (j + 1.0) * hy),
+                ],
+                colour.filled(),
+            )
         });
         chart.draw_series(cells)?;
         for &([px, py], [u, v]) in &self.arrows {
             // 1 m/s draws as 0.4 m.
             let tip = (px + 0.4 * u, py + 0.4 * v);
-            chart.draw_series(std::iter::once(PathElement::new(vec![(px, py), tip], WHITE.stroke_width(1))))?;
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(px, py), tip],
+                WHITE.stroke_width(1),
+            )))?;
             chart.draw_series(std::iter::once(Circle::new(tip, 2, WHITE.filled())))?;
         }
         if let Some(([cx, cy], d)) = self.cylinder {
@@ -90,11 +102,26 @@ impl Figure for PlumeSlice {
                     (cx + 0.5 * d * a.cos(), cy + 0.5 * d * a.sin())
                 })
                 .collect();
-            chart.draw_series(std::iter::once(Polygon::new(ring, RGBColor(230, 230, 230).filled())))?;
-            chart.draw_series(std::iter::once(Text::new("cylinder", (cx + d, cy + 1.5 * d), text(16).color(&WHITE))))?;
+            chart.draw_series(std::iter::once(Polygon::new(
+                ring,
+                RGBColor(230, 230, 230).filled(),
+            )))?;
+            chart.draw_series(std::iter::once(Text::new(
+                "cylinder",
+                (cx + d, cy + 1.5 * d),
+                text(16).color(&WHITE),
+            )))?;
         }
-        chart.draw_series(std::iter::once(TriangleMarker::new((0.0, 0.0), 9, RED.filled())))?;
-        chart.draw_series(std::iter::once(Text::new("source", (0.03, -0.06), text(16).color(&WHITE))))?;
+        chart.draw_series(std::iter::once(TriangleMarker::new(
+            (0.0, 0.0),
+            9,
+            RED.filled(),
+        )))?;
+        chart.draw_series(std::iter::once(Text::new(
+            "source",
+            (0.03, -0.06),
+            text(16).color(&WHITE),
+        )))?;
 
         // Colour bar: log10(c / max) from −DECADES to 0.
         let mut cb = ChartBuilder::on(&bar)
@@ -112,8 +139,14 @@ impl Figure for PlumeSlice {
             .draw()?;
         let steps = 60;
         cb.draw_series((0..steps).map(|k| {
-            let (a, b) = (-DECADES + DECADES * k as f64 / steps as f64, -DECADES + DECADES * (k + 1) as f64 / steps as f64);
-            Rectangle::new([(0.0, a), (1.0, b)], ViridisRGB::get_color(k as f64 / (steps - 1) as f64).filled())
+            let (a, b) = (
+                -DECADES + DECADES * k as f64 / steps as f64,
+                -DECADES + DECADES * (k + 1) as f64 / steps as f64,
+            );
+            Rectangle::new(
+                [(0.0, a), (1.0, b)],
+                ViridisRGB::get_color(k as f64 / (steps - 1) as f64).filled(),
+            )
         }))?;
         Ok(())
     }
@@ -133,8 +166,15 @@ mod tests {
         let (nx, ny) = (90, 30);
         let values = (0..nx * ny)
             .map(|k| {
-                let (x, y) = (-0.2 + 3.0 * ((k % nx) as f64 + 0.5) / nx as f64, -0.5 + ((k / nx) as f64 + 0.5) / ny as f64);
-                if x < 0.0 { 0.0 } else { (-y * y / (0.01 + 0.02 * x)).exp() / (0.1 + x) }
+                let (x, y) = (
+                    -0.2 + 3.0 * ((k % nx) as f64 + 0.5) / nx as f64,
+                    -0.5 + ((k / nx) as f64 + 0.5) / ny as f64,
+                );
+                if x < 0.0 {
+                    0.0
+                } else {
+                    (-y * y / (0.01 + 0.02 * x)).exp() / (0.1 + x)
+                }
             })
             .collect();
         let fig = PlumeSlice {

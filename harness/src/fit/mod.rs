@@ -1,9 +1,175 @@
 //! Fitting simulated to measured flights (paper §2.2, Table 1, appendix Table 2).
 //!
-//! For each measured flight the simulator is run N times from the same release point and
-//! condition, the runs are averaged into a mean route, the mean route is aligned with the measured
-//! track by banded 3D DTW and the fit is scored by the MAE along the warping path and R².
+//! For each measured flight (resampled to the scenario's `dt`, [`resample`]) and each simulator
+//! configuration ([`configs`]), the simulator is run N times (paper: 100) from the measured
+//! flight's first point, in its condition (undisturbed when the file has none); the runs are
+//! averaged in normalised time into a mean route with as many points as the measured track
+//! ([`mean_route`]); the mean route is aligned with the measured track by banded 3D DTW
+//! ([`dtw`], Euclidean local cost, band radius `ceil(band_fraction · n)`); and the fit is scored
+//! by the MAE along the warping path and R² ([`metrics`]). [`report`] turns the per-flight scores
+//! into the paper's tables, Anderson–Darling tests and the PCA of the measured tracks.
+//!
+//! Randomness: measured flight `f` uses the runner seed `stream_key(seed, Fit, f)` for every
+//! configuration, so the configurations of one flight fly in the same plume realisations
+//! (common random numbers: their differences are the models', not the plumes'). Flights are
+//! fitted in parallel and collected in order: the result does not depend on the thread count.
 
+pub mod configs;
 pub mod dtw;
 pub mod mean_route;
 pub mod metrics;
+pub mod report;
+pub mod resample;
+pub mod transform;
+
+use crate::condition::Condition;
+use crate::rng::{Domain, stream_key};
+use crate::runner::simulate_from;
+use crate::scenario::{Scenario, ScenarioError};
+use crate::tracks::{MIN_SAMPLES, Track};
+use configs::{FitConfig, Model};
+use indicatif::ProgressBar;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::collections::btree_map::Entry;
+use thiserror::Error;
+
+/// Settings of a fit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FitOptions {
+    /// Simulated runs averaged into each mean route (paper: 100).
+    pub runs: usize,
+    /// Seed of every random stream.
+    pub seed: u64,
+    /// DTW band radius as a fraction of the measured track's length (dtaidistance's n/10 = 0.1);
+    /// 1 or more is the full DTW.
+    pub band_fraction: f64,
+    /// The configurations to fit, in output order.
+    pub configs: Vec<FitConfig>,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        Self { runs: 100, seed: 0, band_fraction: 0.1, configs: FitConfig::ALL.to_vec() }
+    }
+}
+
+/// The fit of one configuration to one measured flight.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlightFit {
+    /// The measured flight's identifier.
+    pub flight: String,
+    /// The configuration.
+    pub config: FitConfig,
+    /// Mean Euclidean distance along the warping path, m.
+    pub mae: f64,
+    /// Coefficient of determination of the aligned mean route (see [`metrics`]).
+    pub r2: f64,
+}
+
+/// Why a fit cannot be made.
+#[derive(Debug, Error)]
+pub enum FitError {
+    /// A setting of [`FitOptions`] is out of range.
+    #[error("{0}")]
+    Options(String),
+    /// The simulator refused a flight (e.g. its release point is outside the tunnel).
+    #[error("flight `{flight}` ({config}): {source}")]
+    Simulation {
+        /// The measured flight.
+        flight: String,
+        /// The model that was being simulated.
+        config: &'static str,
+        /// The simulator's error, naming the key.
+        #[source]
+        source: Box<ScenarioError>,
+    },
+    /// A measured flight spans fewer than the stencil's samples at the scenario's `dt`.
+    #[error("flight `{flight}` has {samples} samples at dt = {dt} s; at least {MIN_SAMPLES} are needed")]
+    TooShort {
+        /// The measured flight.
+        flight: String,
+        /// Its samples after resampling.
+        samples: usize,
+        /// The scenario's time step, s.
+        dt: f64,
+    },
+    /// A measured flight does not move, so R² is undefined.
+    #[error("flight `{flight}` does not move: R² is undefined for a track without variance")]
+    NoVariance {
+        /// The measured flight.
+        flight: String,
+    },
+}
+
+/// Fits every configuration of `options` to every measured flight (module docs). `base` must
+/// have passed [`Scenario::validate`]. `progress`, if given, advances by one per measured flight.
+pub fn fit_flights(
+    measured: &[Track],
+    base: &Scenario,
+    options: &FitOptions,
+    progress: Option<&ProgressBar>,
+) -> Result<Vec<FlightFit>, FitError> {
+    if options.runs == 0 {
+        return Err(FitError::Options("the number of simulated runs must be at least 1".into()));
+    }
+    if !(options.band_fraction.is_finite() && options.band_fraction >= 0.0) {
+        return Err(FitError::Options(format!(
+            "the DTW band fraction must be a finite number ≥ 0, got {}",
+            options.band_fraction
+        )));
+    }
+    let per_flight: Vec<Result<Vec<FlightFit>, FitError>> = measured
+        .par_iter()
+        .enumerate()
+        .map(|(f, track)| {
+            let fits = fit_one(track, base, options, stream_key(options.seed, Domain::Fit, f as u64));
+            if let Some(bar) = progress {
+                bar.inc(1);
+            }
+            fits
+        })
+        .collect();
+    let mut fits = Vec::with_capacity(measured.len() * options.configs.len());
+    for f in per_flight {
+        fits.extend(f?);
+    }
+    Ok(fits)
+}
+
+/// The fits of one measured flight, simulating each needed model once.
+fn fit_one(track: &Track, base: &Scenario, options: &FitOptions, seed: u64) -> Result<Vec<FlightFit>, FitError> {
+    let measured = resample::resample(track, base.dt);
+    let n = measured.len();
+    if n < MIN_SAMPLES {
+        return Err(FitError::TooShort { flight: track.flight.clone(), samples: n, dt: base.dt });
+    }
+    let condition = track.condition.unwrap_or(Condition::Undisturbed);
+    let band = (options.band_fraction * n as f64).ceil() as usize;
+    let mut routes: BTreeMap<Model, Vec<[f64; 3]>> = BTreeMap::new();
+    let mut fits = Vec::with_capacity(options.configs.len());
+    for &config in &options.configs {
+        let route = match routes.entry(config.model) {
+            Entry::Occupied(e) => e.into_mut(),
+            Entry::Vacant(e) => {
+                let scenario = config.model.scenario(base);
+                let runs = simulate_from(&scenario, condition, measured.pos[0], options.runs, seed, None)
+                    .map_err(|source| FitError::Simulation {
+                        flight: track.flight.clone(),
+                        config: config.model.title(),
+                        source: Box::new(source),
+                    })?;
+                let paths: Vec<&[[f64; 3]]> = runs.iter().map(|r| r.track.pos.as_slice()).collect();
+                e.insert(mean_route::mean_route(&paths, n))
+            }
+        };
+        let (m, r) = (config.axes.project_all(&measured.pos), config.axes.project_all(route));
+        let alignment = dtw::warping_path(&m, &r, Some(band))
+            .ok_or_else(|| FitError::TooShort { flight: track.flight.clone(), samples: n, dt: base.dt })?;
+        let r2 = metrics::r_squared(&m, &r, &alignment.path)
+            .ok_or_else(|| FitError::NoVariance { flight: track.flight.clone() })?;
+        fits.push(FlightFit { flight: track.flight.clone(), config, mae: metrics::mae(&m, &r, &alignment.path), r2 });
+    }
+    Ok(fits)
+}
+

@@ -64,12 +64,25 @@ fn ratio(a: u64, b: u64) -> Option<f64> {
 pub fn evaluate(truth: &[Phase], predicted: &[Label], tolerance: usize) -> Score {
     let n = truth.len().min(predicted.len());
     let (truth, predicted) = (&truth[..n], &predicted[..n]);
-    let same = |t: Phase, p: Label| matches!((t, p), (Phase::Explore, Label::Explore) | (Phase::Exploit, Label::Exploit));
+    let same = |t: Phase, p: Label| {
+        matches!(
+            (t, p),
+            (Phase::Explore, Label::Explore) | (Phase::Exploit, Label::Exploit)
+        )
+    };
     let counted = truth.iter().filter(|&&t| t != Phase::Wait).count() as u64;
-    let agree = truth.iter().zip(predicted).filter(|&(&t, &p)| same(t, p)).count() as u64;
+    let agree = truth
+        .iter()
+        .zip(predicted)
+        .filter(|&(&t, &p)| same(t, p))
+        .count() as u64;
     let scored = |i: usize| truth[i - 1] != Phase::Wait && truth[i] != Phase::Wait;
-    let true_sw: Vec<usize> = (1..n).filter(|&i| scored(i) && truth[i] != truth[i - 1]).collect();
-    let pred_sw: Vec<usize> = (1..n).filter(|&i| scored(i) && predicted[i] != predicted[i - 1]).collect();
+    let true_sw: Vec<usize> = (1..n)
+        .filter(|&i| scored(i) && truth[i] != truth[i - 1])
+        .collect();
+    let pred_sw: Vec<usize> = (1..n)
+        .filter(|&i| scored(i) && predicted[i] != predicted[i - 1])
+        .collect();
     Score {
         agree,
         samples: counted,
@@ -104,7 +117,9 @@ mod tests {
 
     #[test]
     fn wait_samples_are_excluded_and_switches_counted_by_hand() {
-        let truth = [Wait, Wait, Exploit, Exploit, Exploit, Explore, Explore, Explore, Exploit, Exploit];
+        let truth = [
+            Wait, Wait, Exploit, Exploit, Exploit, Explore, Explore, Explore, Exploit, Exploit,
+        ];
         let pred = [S, S, O, O, S, S, S, S, S, O];
         let s = evaluate(&truth, &pred, 1);
         // Non-wait samples 2..10 (8); disagreements at 4 and 8 → 6 agree.
@@ -112,7 +127,10 @@ mod tests {
         assert_eq!(s.accuracy(), Some(0.75));
         // True switches at 5 and 8; predicted at 4 and 9 (the one at 2 borders wait: not scored).
         // 4↔5 and 9↔8 match within 1 sample.
-        assert_eq!((s.true_switches, s.predicted_switches, s.matched), (2, 2, 2));
+        assert_eq!(
+            (s.true_switches, s.predicted_switches, s.matched),
+            (2, 2, 2)
+        );
         assert_eq!(evaluate(&truth, &pred, 0).matched, 0);
     }
 
@@ -122,7 +140,10 @@ mod tests {
         let truth = [Exploit, Exploit, Exploit, Explore, Explore, Explore];
         let pred = [O, O, S, O, S, S];
         let s = evaluate(&truth, &pred, 2);
-        assert_eq!((s.true_switches, s.predicted_switches, s.matched), (1, 3, 1));
+        assert_eq!(
+            (s.true_switches, s.predicted_switches, s.matched),
+            (1, 3, 1)
+        );
         assert_eq!(s.precision(), Some(1.0 / 3.0));
         assert_eq!(s.recall(), Some(1.0));
         assert_eq!(match_within(&[10, 20], &[12, 13, 19], 2), 2);

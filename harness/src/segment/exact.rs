@@ -49,12 +49,21 @@ pub fn solve(d: &Dispersion, min_len: usize, z: usize) -> Vec<Option<Partition>>
         }
     }
     let mut out = vec![None; z];
-    for (k, slot) in out.iter_mut().enumerate().take(zmax).map(|(i, s)| (i + 1, s)) {
+    for (k, slot) in out
+        .iter_mut()
+        .enumerate()
+        .take(zmax)
+        .map(|(i, s)| (i + 1, s))
+    {
         let (se, sx) = (e[(k - 1) * width + n], x[(k - 1) * width + n]);
         if se == f64::NEG_INFINITY && sx == f64::NEG_INFINITY {
             continue;
         }
-        let (mut label, score) = if se >= sx { (Label::Explore, se) } else { (Label::Exploit, sx) };
+        let (mut label, score) = if se >= sx {
+            (Label::Explore, se)
+        } else {
+            (Label::Exploit, sx)
+        };
         let mut cuts = Vec::with_capacity(k - 1);
         let mut j = n;
         for c in (2..=k).rev() {
@@ -73,7 +82,11 @@ pub fn solve(d: &Dispersion, min_len: usize, z: usize) -> Vec<Option<Partition>>
             label = label.other();
         }
         cuts.reverse();
-        *slot = Some(Partition { first: label, cuts, score });
+        *slot = Some(Partition {
+            first: label,
+            cuts,
+            score,
+        });
     }
     out
 }
@@ -114,7 +127,14 @@ mod tests {
 
     /// Every partition of `0..n` into `k` segments of at least `l` samples, as cut lists.
     fn all_cuts(n: usize, k: usize, l: usize) -> Vec<Vec<usize>> {
-        fn rec(start: usize, n: usize, left: usize, l: usize, cur: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+        fn rec(
+            start: usize,
+            n: usize,
+            left: usize,
+            l: usize,
+            cur: &mut Vec<usize>,
+            out: &mut Vec<Vec<usize>>,
+        ) {
             if left == 1 {
                 if n - start >= l {
                     out.push(cur.clone());
@@ -139,8 +159,15 @@ mod tests {
             let n = rng.random_range(1..=13);
             let l = rng.random_range(1..=3);
             let z = rng.random_range(1..=6);
-            let v: Vec<[f64; 3]> =
-                (0..n).map(|_| [rng.random::<f64>() * 2.0 - 1.0, rng.random::<f64>(), rng.random::<f64>() * 0.1]).collect();
+            let v: Vec<[f64; 3]> = (0..n)
+                .map(|_| {
+                    [
+                        rng.random::<f64>() * 2.0 - 1.0,
+                        rng.random::<f64>(),
+                        rng.random::<f64>() * 0.1,
+                    ]
+                })
+                .collect();
             let d = Dispersion::new(&v);
             let got = solve(&d, l, z);
             assert_eq!(got.len(), z);
@@ -155,7 +182,11 @@ mod tests {
                 match (&got[k - 1], best) {
                     (None, None) => {}
                     (Some(p), Some(b)) => {
-                        assert!((p.score - b).abs() < 1e-12, "trial {trial} n {n} l {l} k {k}: {} vs {b}", p.score);
+                        assert!(
+                            (p.score - b).abs() < 1e-12,
+                            "trial {trial} n {n} l {l} k {k}: {} vs {b}",
+                            p.score
+                        );
                         // The returned cuts really achieve the returned score and are feasible.
                         assert_eq!(p.cuts.len(), k - 1);
                         assert!((objective(&d, p.first, &p.cuts) - p.score).abs() < 1e-12);
@@ -164,7 +195,9 @@ mod tests {
                         bounds.push(n);
                         assert!(bounds.windows(2).all(|w| w[1] - w[0] >= l));
                     }
-                    (g, b) => panic!("trial {trial} n {n} l {l} k {k}: feasibility differs: {g:?} vs {b:?}"),
+                    (g, b) => panic!(
+                        "trial {trial} n {n} l {l} k {k}: feasibility differs: {g:?} vs {b:?}"
+                    ),
                 }
             }
         }

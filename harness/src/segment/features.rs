@@ -36,7 +36,12 @@ pub fn stencil_velocity(pos: &[[f64; 3]], dt: f64) -> Option<Vec<[f64; 3]>> {
     let combine = |idx: [usize; 5], w: [f64; 5]| -> [f64; 3] {
         let mut out = [0.0; 3];
         for (o, axis) in out.iter_mut().zip(0..3) {
-            *o = idx.iter().zip(w).map(|(&i, wi)| wi * pos[i][axis]).sum::<f64>() * scale;
+            *o = idx
+                .iter()
+                .zip(w)
+                .map(|(&i, wi)| wi * pos[i][axis])
+                .sum::<f64>()
+                * scale;
         }
         out
     };
@@ -159,7 +164,12 @@ mod tests {
         for (i, vi) in v.iter().enumerate() {
             let want = poly(-0.3 + i as f64 * dt).1;
             for a in 0..3 {
-                assert!((vi[a] - want[a]).abs() < 1e-9, "sample {i} axis {a}: {} vs {}", vi[a], want[a]);
+                assert!(
+                    (vi[a] - want[a]).abs() < 1e-9,
+                    "sample {i} axis {a}: {} vs {}",
+                    vi[a],
+                    want[a]
+                );
             }
         }
     }
@@ -185,7 +195,12 @@ mod tests {
     fn score_matches_direct_population_std_over_two_pi() {
         // Velocities (1,0,0), (3,0,0), (0,4,0): mean (4/3, 4/3, 0);
         // squared deviations 1/9+16/9, 25/9+16/9, 16/9+64/9 → sum 138/9; / 3 = 46/9.
-        let v = [[1.0, 0.0, 0.0], [3.0, 0.0, 0.0], [0.0, 4.0, 0.0], [7.0, 7.0, 7.0]];
+        let v = [
+            [1.0, 0.0, 0.0],
+            [3.0, 0.0, 0.0],
+            [0.0, 4.0, 0.0],
+            [7.0, 7.0, 7.0],
+        ];
         let d = Dispersion::new(&v);
         let want = (46.0f64 / 9.0).sqrt() / (2.0 * PI);
         assert!((d.score(0, 3) - want).abs() < 1e-12);

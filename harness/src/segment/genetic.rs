@@ -48,13 +48,23 @@ pub struct GaParams {
 
 impl Default for GaParams {
     fn default() -> Self {
-        Self { population: 100, elite: 0.1, generations: 200 }
+        Self {
+            population: 100,
+            elite: 0.1,
+            generations: 200,
+        }
     }
 }
 
 /// Best partitions found for `k = 1..=z` (element `k − 1`; `k = 1` has no cuts and is exact),
 /// `None` where `k · min_len` exceeds the track's length. Random choices come from `rng`.
-pub fn solve(d: &Dispersion, min_len: usize, z: usize, params: &GaParams, rng: &mut Rng) -> Vec<Option<Partition>> {
+pub fn solve(
+    d: &Dispersion,
+    min_len: usize,
+    z: usize,
+    params: &GaParams,
+    rng: &mut Rng,
+) -> Vec<Option<Partition>> {
     let n = d.len();
     let l = min_len.max(1);
     (1..=z)
@@ -77,8 +87,16 @@ fn fitness(d: &Dispersion, cuts: &[usize]) -> f64 {
 
 fn partition(d: &Dispersion, cuts: Vec<usize>) -> Partition {
     let s = objective(d, Label::Explore, &cuts);
-    let first = if s >= 0.0 { Label::Explore } else { Label::Exploit };
-    Partition { first, cuts, score: s.abs() }
+    let first = if s >= 0.0 {
+        Label::Explore
+    } else {
+        Label::Exploit
+    };
+    Partition {
+        first,
+        cuts,
+        score: s.abs(),
+    }
 }
 
 /// Sorts `cuts` and moves them (as little as the passes allow) so that every segment of
@@ -111,7 +129,10 @@ fn run(d: &Dispersion, l: usize, k: usize, p: &GaParams, rng: &mut Rng) -> Parti
         }
         repair(ind, n, l);
     }
-    let mut fit: Vec<f64> = genes[..alpha * g].chunks_exact(g).map(|c| fitness(d, c)).collect();
+    let mut fit: Vec<f64> = genes[..alpha * g]
+        .chunks_exact(g)
+        .map(|c| fitness(d, c))
+        .collect();
     fit.resize(2 * alpha, 0.0);
     let mut order: Vec<usize> = (0..alpha).collect();
     let mut keyed: Vec<(f64, f64, usize)> = Vec::with_capacity(2 * alpha);
@@ -150,11 +171,19 @@ fn run(d: &Dispersion, l: usize, k: usize, p: &GaParams, rng: &mut Rng) -> Parti
         keyed.clear();
         for &i in &rank[elite..] {
             let u: f64 = rng.random::<f64>();
-            let key = if fit[i] > 0.0 { u.ln() / fit[i] } else { f64::NEG_INFINITY };
+            let key = if fit[i] > 0.0 {
+                u.ln() / fit[i]
+            } else {
+                f64::NEG_INFINITY
+            };
             keyed.push((key, u, i));
         }
         keyed.sort_by(|x, y| y.0.total_cmp(&x.0).then(y.1.total_cmp(&x.1)));
-        let chosen = rank[..elite].iter().copied().chain(keyed.iter().map(|t| t.2)).take(alpha);
+        let chosen = rank[..elite]
+            .iter()
+            .copied()
+            .chain(keyed.iter().map(|t| t.2))
+            .take(alpha);
         for (slot, i) in chosen.enumerate() {
             next[slot * g..(slot + 1) * g].copy_from_slice(&genes[i * g..(i + 1) * g]);
             next_fit[slot] = fit[i];
@@ -162,7 +191,9 @@ fn run(d: &Dispersion, l: usize, k: usize, p: &GaParams, rng: &mut Rng) -> Parti
         genes[..alpha * g].copy_from_slice(&next);
         fit[..alpha].copy_from_slice(&next_fit);
     }
-    let best = (0..alpha).max_by(|&x, &y| fit[x].total_cmp(&fit[y]).then(y.cmp(&x))).unwrap_or(0);
+    let best = (0..alpha)
+        .max_by(|&x, &y| fit[x].total_cmp(&fit[y]).then(y.cmp(&x)))
+        .unwrap_or(0);
     partition(d, genes[best * g..(best + 1) * g].to_vec())
 }
 
@@ -188,29 +219,54 @@ mod tests {
         let mut data = stream(3, Domain::Stats, 1);
         for trial in 0..20 {
             let n = data.random_range(10..=60);
-            let v: Vec<[f64; 3]> = (0..n).map(|_| [data.random::<f64>(), data.random::<f64>() * 3.0, 0.0]).collect();
+            let v: Vec<[f64; 3]> = (0..n)
+                .map(|_| [data.random::<f64>(), data.random::<f64>() * 3.0, 0.0])
+                .collect();
             let d = Dispersion::new(&v);
             let l = data.random_range(1..=4);
             let ex = exact::solve(&d, l, 6);
-            let ga = solve(&d, l, 6, &GaParams::default(), &mut stream(trial, Domain::Genetic, 0));
+            let ga = solve(
+                &d,
+                l,
+                6,
+                &GaParams::default(),
+                &mut stream(trial, Domain::Genetic, 0),
+            );
             for (k, (e, g)) in ex.iter().zip(&ga).enumerate() {
                 assert_eq!(e.is_some(), g.is_some(), "k {}", k + 1);
                 if let (Some(e), Some(g)) = (e, g) {
-                    assert!(g.score <= e.score + 1e-12, "trial {trial} k {}: ga {} > exact {}", k + 1, g.score, e.score);
+                    assert!(
+                        g.score <= e.score + 1e-12,
+                        "trial {trial} k {}: ga {} > exact {}",
+                        k + 1,
+                        g.score,
+                        e.score
+                    );
                     assert!((objective(&d, g.first, &g.cuts) - g.score).abs() < 1e-12);
                 }
             }
             // With k = 2 (one cut, 200 generations of ±1 moves on ≤ 60 samples) the GA finds the optimum.
             let (e2, g2) = (ex[1].as_ref().unwrap(), ga[1].as_ref().unwrap());
-            assert!((e2.score - g2.score).abs() < 1e-12, "trial {trial}: {} vs {}", g2.score, e2.score);
+            assert!(
+                (e2.score - g2.score).abs() < 1e-12,
+                "trial {trial}: {} vs {}",
+                g2.score,
+                e2.score
+            );
         }
     }
 
     #[test]
     fn same_stream_same_result() {
-        let v: Vec<[f64; 3]> = (0..200).map(|i| [(i as f64 * 0.37).sin(), (i as f64 * 0.05).cos(), 0.0]).collect();
+        let v: Vec<[f64; 3]> = (0..200)
+            .map(|i| [(i as f64 * 0.37).sin(), (i as f64 * 0.05).cos(), 0.0])
+            .collect();
         let d = Dispersion::new(&v);
-        let p = GaParams { population: 20, elite: 0.2, generations: 30 };
+        let p = GaParams {
+            population: 20,
+            elite: 0.2,
+            generations: 30,
+        };
         let a = solve(&d, 5, 8, &p, &mut stream(9, Domain::Genetic, 4));
         let b = solve(&d, 5, 8, &p, &mut stream(9, Domain::Genetic, 4));
         assert_eq!(a, b);

@@ -9,13 +9,17 @@
 //!   score of the whole track as one segment. Scaling the penalty by `o_all` makes `λ`
 //!   dimensionless, so the rule does not depend on the units or the flight speed. `λ` is chosen
 //!   by cross-validation on simulated flights (see the `eval_segment` example).
+//! * [`Rule::Hmm`]: not a choice among the per-`k` optima but the labels of the two-state HMM of
+//!   [`super::hmm`] on the same stencil velocities; `k` is then its number of segments (not
+//!   capped by `z`) and the reported score is the objective of that segmentation.
 
 use super::Partition;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
 
-/// The default penalty `λ` of [`Rule::Penalty`], chosen by cross-validation (README, segmentation).
+/// The default penalty `λ` of [`Rule::Penalty`]: the best pooled accuracy on 200 + 200 simulated
+/// flights (seed 1, default scenario, minimum segment 0.25 s; the `eval_segment` example).
 pub const DEFAULT_PENALTY: f64 = 0.5;
 
 /// A rule for choosing `k`.
@@ -26,11 +30,14 @@ pub enum Rule {
     Elbow,
     /// Maximise `S(k) − λ·k·o_all`, `k = 1..=z`.
     Penalty(f64),
+    /// The two-state HMM's Viterbi labels ([`super::hmm`]).
+    Hmm,
 }
 
 impl Default for Rule {
+    /// The HMM: the only rule measured above 95 % per-sample accuracy (README, segmentation).
     fn default() -> Self {
-        Rule::Penalty(DEFAULT_PENALTY)
+        Rule::Hmm
     }
 }
 
@@ -39,6 +46,7 @@ impl fmt::Display for Rule {
         match self {
             Rule::Elbow => write!(f, "elbow"),
             Rule::Penalty(l) => write!(f, "penalty:{l}"),
+            Rule::Hmm => write!(f, "hmm"),
         }
     }
 }
@@ -46,27 +54,46 @@ impl fmt::Display for Rule {
 impl FromStr for Rule {
     type Err = String;
 
-    /// `elbow`, `penalty` (the default λ) or `penalty:λ` with λ ≥ 0.
+    /// `elbow`, `penalty` (the default λ), `penalty:λ` with λ ≥ 0, or `hmm`.
     fn from_str(s: &str) -> Result<Self, String> {
         match s {
             "elbow" => Ok(Rule::Elbow),
+            "hmm" => Ok(Rule::Hmm),
             "penalty" => Ok(Rule::Penalty(DEFAULT_PENALTY)),
             _ => {
-                let bad = || format!("unknown selection rule `{s}`: expected `elbow`, `penalty` or `penalty:LAMBDA` (LAMBDA ≥ 0)");
-                let lambda: f64 = s.strip_prefix("penalty:").ok_or_else(bad)?.parse().map_err(|_| bad())?;
-                if lambda.is_finite() && lambda >= 0.0 { Ok(Rule::Penalty(lambda)) } else { Err(bad()) }
+                let bad = || {
+                    format!(
+                        "unknown selection rule `{s}`: expected `hmm`, `elbow`, `penalty` or `penalty:LAMBDA` (LAMBDA ≥ 0)"
+                    )
+                };
+                let lambda: f64 = s
+                    .strip_prefix("penalty:")
+                    .ok_or_else(bad)?
+                    .parse()
+                    .map_err(|_| bad())?;
+                if lambda.is_finite() && lambda >= 0.0 {
+                    Ok(Rule::Penalty(lambda))
+                } else {
+                    Err(bad())
+                }
             }
         }
     }
 }
 
 /// Index (`k − 1`) into `table` (best partition per `k = 1..=z`) of the partition `rule`
-/// picks; `o_all` is the score of the whole track as one segment. `None` if no `k` is feasible.
+/// picks; `o_all` is the score of the whole track as one segment. `None` if no `k` is feasible,
+/// and for [`Rule::Hmm`], which does not choose from the table.
 pub fn choose(table: &[Option<Partition>], rule: Rule, o_all: f64) -> Option<usize> {
     match rule {
+        Rule::Hmm => None,
         Rule::Elbow => {
-            let pts: Vec<(usize, f64)> =
-                table.iter().enumerate().skip(1).filter_map(|(i, p)| p.as_ref().map(|p| (i, p.score))).collect();
+            let pts: Vec<(usize, f64)> = table
+                .iter()
+                .enumerate()
+                .skip(1)
+                .filter_map(|(i, p)| p.as_ref().map(|p| (i, p.score)))
+                .collect();
             match elbow(&pts) {
                 Some(i) => Some(i),
                 None => table.iter().position(Option::is_some),
@@ -113,7 +140,13 @@ mod tests {
         scores
             .iter()
             .enumerate()
-            .map(|(i, &s)| Some(Partition { first: Label::Explore, cuts: (1..=i).collect(), score: s }))
+            .map(|(i, &s)| {
+                Some(Partition {
+                    first: Label::Explore,
+                    cuts: (1..=i).collect(),
+                    score: s,
+                })
+            })
             .collect()
     }
 
@@ -127,7 +160,10 @@ mod tests {
 
     #[test]
     fn elbow_of_a_flat_curve_is_the_first_k() {
-        assert_eq!(choose(&table(&[0.0, 1.0, 1.0, 1.0]), Rule::Elbow, 1.0), Some(1));
+        assert_eq!(
+            choose(&table(&[0.0, 1.0, 1.0, 1.0]), Rule::Elbow, 1.0),
+            Some(1)
+        );
     }
 
     #[test]
@@ -143,9 +179,13 @@ mod tests {
     #[test]
     fn rules_parse_and_bad_ones_are_named() {
         assert_eq!("elbow".parse::<Rule>(), Ok(Rule::Elbow));
+        assert_eq!("hmm".parse::<Rule>(), Ok(Rule::Hmm));
         assert_eq!("penalty:0.25".parse::<Rule>(), Ok(Rule::Penalty(0.25)));
-        assert_eq!("penalty".parse::<Rule>(), Ok(Rule::Penalty(DEFAULT_PENALTY)));
-        for bad in ["hmm", "penalty:-1", "penalty:x", "penalty:inf"] {
+        assert_eq!(
+            "penalty".parse::<Rule>(),
+            Ok(Rule::Penalty(DEFAULT_PENALTY))
+        );
+        for bad in ["knee", "penalty:-1", "penalty:x", "penalty:inf"] {
             assert!(bad.parse::<Rule>().unwrap_err().contains(bad));
         }
     }

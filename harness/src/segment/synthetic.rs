@@ -26,7 +26,8 @@ pub struct SyntheticTrack {
 impl SyntheticTrack {
     /// Positions and the true label of every sample.
     pub fn generate(&self, rng: &mut Rng) -> (Vec<[f64; 3]>, Vec<Label>) {
-        let noise = Normal::new(0.0, self.noise_m.max(0.0)).unwrap_or(Normal::new(0.0, 0.0).expect("zero sd"));
+        let noise = Normal::new(0.0, self.noise_m.max(0.0))
+            .unwrap_or(Normal::new(0.0, 0.0).expect("zero sd"));
         let leg_ticks = ((self.cast_leg_s / self.dt).round() as usize).max(1);
         let (mut pos, mut labels) = (Vec::new(), Vec::new());
         let mut p = [2.0, 0.0, 0.0];
@@ -37,14 +38,26 @@ impl SyntheticTrack {
                     Label::Exploit => [-self.speed, 0.0, 0.0],
                     Label::Explore => {
                         // Start each cast mid-leg so the zigzag stays centred on the surge line.
-                        let side = if ((t + leg_ticks / 2) / leg_ticks) % 2 == 0 { 1.0 } else { -1.0 };
-                        [-0.2 * self.speed, side * self.speed, 0.1 * side * self.speed]
+                        let side = if ((t + leg_ticks / 2) / leg_ticks) % 2 == 0 {
+                            1.0
+                        } else {
+                            -1.0
+                        };
+                        [
+                            -0.2 * self.speed,
+                            side * self.speed,
+                            0.1 * side * self.speed,
+                        ]
                     }
                 };
                 for a in 0..3 {
                     p[a] += v[a] * self.dt;
                 }
-                pos.push([p[0] + noise.sample(rng), p[1] + noise.sample(rng), p[2] + noise.sample(rng)]);
+                pos.push([
+                    p[0] + noise.sample(rng),
+                    p[1] + noise.sample(rng),
+                    p[2] + noise.sample(rng),
+                ]);
                 labels.push(label);
             }
         }

@@ -41,8 +41,26 @@ pub fn run_lengths<T: PartialEq>(xs: &[T]) -> Vec<usize> {
     out
 }
 
-/// Angle between two vectors, rad.
-pub fn angle(a: Vec3<f32>, b: Vec3<f32>) -> f32 {
-    let c = a.dot(b) / (a.norm() * b.norm());
-    c.clamp(-1.0, 1.0).acos()
+/// Tolerance on the length of a normalised command, relative: f32 rounding with `libm`; with
+/// `micromath` alone, one Newton step after its few-percent `sqrt` leaves up to about 5e-3.
+pub const LEN_TOL: f64 = if cfg!(feature = "libm") { 1e-5 } else { 1e-2 };
+
+/// Tolerance on directions, rad (`micromath`'s `sqrt`, `sin` and `cos` are approximate).
+pub const ANGLE_TOL: f64 = if cfg!(feature = "libm") { 1e-3 } else { 2e-2 };
+
+/// Dot product in f64 (independent of the crate's arithmetic).
+pub fn dot(a: Vec3<f32>, b: Vec3<f32>) -> f64 {
+    f64::from(a.x) * f64::from(b.x)
+        + f64::from(a.y) * f64::from(b.y)
+        + f64::from(a.z) * f64::from(b.z)
+}
+
+/// Euclidean norm in f64 (independent of the crate's `sqrt` backend).
+pub fn norm(v: Vec3<f32>) -> f64 {
+    dot(v, v).sqrt()
+}
+
+/// Angle between two vectors, rad, in f64.
+pub fn angle(a: Vec3<f32>, b: Vec3<f32>) -> f64 {
+    (dot(a, b) / (norm(a) * norm(b))).clamp(-1.0, 1.0).acos()
 }

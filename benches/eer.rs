@@ -1,0 +1,33 @@
+//! EER analysis of a default-sized study: 2 × 1000 flights of 700 labelled samples.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use mothnav_harness::condition::Condition;
+use mothnav_harness::eer::{EerConfig, LabelledFlight, analyse};
+
+fn flights() -> Vec<LabelledFlight> {
+    (0..2000)
+        .map(|f| {
+            let condition = if f % 2 == 0 {
+                Condition::Undisturbed
+            } else {
+                Condition::Disturbed
+            };
+            let pos: Vec<[f64; 3]> = (0..700)
+                .map(|i| [2.0 * (1.0 - i as f64 / 700.0), 0.01 * (i % 13) as f64, 0.0])
+                .collect();
+            let labels = (0..700).map(move |i| Some((i / 40 + f) % 3 == 0));
+            LabelledFlight::new(&f.to_string(), condition, &pos, labels)
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let flights = flights();
+    let cfg = EerConfig::default();
+    c.bench_function("eer_analyse_2000x700", |b| {
+        b.iter(|| analyse(std::hint::black_box(&flights), &cfg))
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,595 @@
+//! Markdown for the study report: tables and the verdict on each of the paper's claims.
+//!
+//! Every verdict is computed from numbers in the tables, with the rule stated next to it, and is
+//! reported whatever the answer.
+
+use crate::condition::Condition;
+use crate::eer::{EerAnalysis, TestResult, format_p};
+use crate::fit::configs::Model;
+use crate::fit::metrics::Axes;
+use crate::fit::report::Report;
+use crate::study::{ConditionSegmentation, StudyResults};
+use std::fmt::Write;
+
+/// Significance level of every verdict.
+pub const ALPHA: f64 = 0.05;
+
+/// Whether our simulation supports a claim of the paper.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// The effect has the claimed sign and is significant (or within the stated margin).
+    Supported,
+    /// Only part of the claim holds (e.g. in one condition, or the right sign but not significant).
+    Partly,
+    /// The effect is absent or has the opposite sign.
+    NotSupported,
+    /// Not enough data to decide.
+    Undecided,
+}
+
+impl Verdict {
+    /// The word written in the report.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Supported => "**supported**",
+            Verdict::Partly => "**partly supported**",
+            Verdict::NotSupported => "**not supported**",
+            Verdict::Undecided => "**undecided**",
+        }
+    }
+}
+
+/// One claim of the paper with our verdict and the numbers behind it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Claim {
+    /// Letter used in the report, e.g. `a`.
+    pub id: char,
+    /// The claim as the paper states it.
+    pub text: String,
+    /// Our verdict.
+    pub verdict: Verdict,
+    /// The numbers and the decision rule.
+    pub evidence: String,
+}
+
+impl Claim {
+    /// The claim as a markdown list item.
+    pub fn markdown(&self) -> String {
+        format!(
+            "- ({}) {} — {}. {}\n",
+            self.id,
+            self.text,
+            self.verdict.as_str(),
+            self.evidence
+        )
+    }
+}
+
+fn test_text(t: Option<&TestResult>) -> String {
+    t.map_or_else(
+        || "no test (too few flights)".into(),
+        |t| format!("z = {:.2}, p = {}", t.z, format_p(t.p)),
+    )
+}
+
+/// Claim (a): EER falls as the navigator nears the source. Per condition, supported when the
+/// flights' far − near EER is positive on average with Wilcoxon p < [`ALPHA`].
+pub fn claim_eer_falls_near_source(a: &EerAnalysis) -> Claim {
+    let mut evidence = String::new();
+    let mut yes = 0;
+    let mut decided = 0;
+    for c in &a.conditions {
+        let Some((diff, n)) = c.far_minus_near else {
+            let _ = write!(
+                evidence,
+                "{}: no flight reaches both sides of {} m. ",
+                c.condition, a.config.near_m
+            );
+            continue;
+        };
+        decided += 1;
+        let significant = c.far_near_test.is_some_and(|t| t.p < ALPHA);
+        if diff > 0.0 && significant {
+            yes += 1;
+        }
+        let _ = write!(
+            evidence,
+            "{}: EER far (≥ {} m) {:.3} vs near {:.3}, mean far − near {:+.3} over {n} flights (Wilcoxon {}), Spearman ρ(distance, mean EER) = {}. ",
+            c.condition,
+            a.config.near_m,
+            c.far_eer.map_or(f64::NAN, |v| v.0),
+            c.near_eer.map_or(f64::NAN, |v| v.0),
+            diff,
+            test_text(c.far_near_test.as_ref()),
+            c.spearman_rho.map_or("n/a".into(), |r| format!("{r:.2}")),
+        );
+    }
+    let verdict = match (decided, yes) {
+        (0, _) => Verdict::Undecided,
+        (d, y) if y == d => Verdict::Supported,
+        (_, 0) => Verdict::NotSupported,
+        _ => Verdict::Partly,
+    };
+    evidence.push_str(&format!(
+        "Rule: far − near > 0 with p < {ALPHA} in every condition."
+    ));
+    Claim {
+        id: 'a',
+        text: "EER falls as the navigator nears the source".into(),
+        verdict,
+        evidence,
+    }
+}
+
+/// Claim (b): disturbed flow raises EER near the source. Supported when the disturbed flights'
+/// near EER is higher than the undisturbed ones' with Mann–Whitney p < [`ALPHA`].
+pub fn claim_disturbance_raises_near_eer(a: &EerAnalysis) -> Claim {
+    let near = |c: Condition| {
+        a.conditions
+            .iter()
+            .find(|s| s.condition == c)
+            .and_then(|s| s.near_eer)
+    };
+    let (verdict, evidence) = match (
+        near(Condition::Undisturbed),
+        near(Condition::Disturbed),
+        a.near_eer_test,
+    ) {
+        (Some((u, nu)), Some((d, nd)), Some(t)) => {
+            let verdict = if d > u && t.p < ALPHA {
+                Verdict::Supported
+            } else if d > u {
+                Verdict::Partly
+            } else {
+                Verdict::NotSupported
+            };
+            (
+                verdict,
+                format!(
+                    "Mean near-source (< {} m) EER: disturbed {d:.3} ({nd} flights) vs undisturbed {u:.3} ({nu} flights), difference {:+.3} (Mann–Whitney {}). Rule: higher with p < {ALPHA}; higher but not significant = partly.",
+                    a.config.near_m,
+                    d - u,
+                    test_text(Some(&t))
+                ),
+            )
+        }
+        _ => (
+            Verdict::Undecided,
+            format!(
+                "Needs flights of both conditions reaching below {} m.",
+                a.config.near_m
+            ),
+        ),
+    };
+    Claim {
+        id: 'b',
+        text: "Disturbed flow raises EER near the source".into(),
+        verdict,
+        evidence,
+    }
+}
+
+/// The EER section: definition, per-condition table, tests and how to read `eer.csv`.
+pub fn eer_markdown(a: &EerAnalysis) -> String {
+    let mut s = String::new();
+    let cfg = &a.config;
+    let _ = writeln!(
+        s,
+        "**Definition.** {}, up to {} m. A flight's mean EER is the mean of its EER(d) over the centres it reaches; near/far: centres below / at or beyond {} m.\n",
+        crate::eer::definition(cfg),
+        cfg.max_distance_m,
+        cfg.near_m
+    );
+    let _ = writeln!(
+        s,
+        "| condition | flights | per-flight mean EER (mean ± std) | near EER (< {0} m) | far EER (≥ {0} m) | far − near | Wilcoxon far vs near | Spearman ρ(d, EER) |",
+        cfg.near_m
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+    for c in &a.conditions {
+        let opt =
+            |v: Option<(f64, usize)>| v.map_or("–".into(), |(m, n)| format!("{m:.3} (n = {n})"));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.3} ± {:.3} | {} | {} | {} | {} | {} |",
+            c.condition,
+            c.n_flights,
+            c.mean_eer.0,
+            c.mean_eer.1,
+            opt(c.near_eer),
+            opt(c.far_eer),
+            c.far_minus_near
+                .map_or("–".into(), |(m, _)| format!("{m:+.3}")),
+            test_text(c.far_near_test.as_ref()),
+            c.spearman_rho.map_or("–".into(), |r| format!("{r:.2}")),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nBetween conditions (two-sided Mann–Whitney U, undisturbed vs disturbed): per-flight mean EER {}; near-source EER {}.",
+        test_text(a.mean_eer_test.as_ref()),
+        test_text(a.near_eer_test.as_ref())
+    );
+    s
+}
+
+/// The paper's segmentation accuracy, %.
+pub const PAPER_ACCURACY_PCT: f64 = 84.46;
+
+/// Claim (c): the segmentation labels 84.46 % of the samples right. Supported when our pooled
+/// accuracy is at least 5 percentage points short of it or better; partly from 70 %.
+pub fn claim_segmentation_accuracy(segmentation: &[ConditionSegmentation], rule: &str) -> Claim {
+    let mut total = crate::segment::accuracy::Score::default();
+    let mut parts = Vec::new();
+    for s in segmentation {
+        total.add(&s.score);
+        if let Some(a) = s.score.accuracy() {
+            parts.push(format!("{} {:.2} %", s.condition, 100.0 * a));
+        }
+    }
+    let (verdict, evidence) = match total.accuracy() {
+        Some(a) => {
+            let pct = 100.0 * a;
+            let verdict = if pct >= PAPER_ACCURACY_PCT - 5.0 {
+                Verdict::Supported
+            } else if pct >= 70.0 {
+                Verdict::Partly
+            } else {
+                Verdict::NotSupported
+            };
+            (
+                verdict,
+                format!(
+                    "Pooled per-sample accuracy {pct:.2} % over {} non-wait samples ({}), exact solver with the `{rule}` rule, against the paper's {PAPER_ACCURACY_PCT} %. Rule: ≥ {:.2} % supported, ≥ 70 % partly.",
+                    total.samples,
+                    parts.join(", "),
+                    PAPER_ACCURACY_PCT - 5.0
+                ),
+            )
+        }
+        None => (Verdict::Undecided, "No ground-truth samples.".into()),
+    };
+    Claim {
+        id: 'c',
+        text: format!("The EE segmentation reaches {PAPER_ACCURACY_PCT} % per-sample accuracy"),
+        verdict,
+        evidence,
+    }
+}
+
+/// Claim (d): Table 1's ordering of R², MothPy-3D < noisy input < bounded acceleration < both.
+/// Supported when our means are in the same order; partly when "both" is best and
+/// MothPy-3D worst.
+pub fn claim_table1_ordering(report: &Report) -> Claim {
+    let r2 = |m: Model| {
+        report
+            .table1
+            .iter()
+            .find(|c| c.config.model == m)
+            .map(|c| c.r2.mean)
+    };
+    let order = [Model::Mothpy3d, Model::Noise, Model::Accel, Model::Both];
+    let values: Option<Vec<f64>> = order.iter().map(|&m| r2(m)).collect();
+    let (verdict, evidence) = match values {
+        Some(v) if v.iter().all(|x| x.is_finite()) => {
+            let increasing = v.windows(2).all(|w| w[0] < w[1]);
+            let ends = v[3] >= v[0].max(v[1]).max(v[2]) && v[0] <= v[1].min(v[2]).min(v[3]);
+            let verdict = if increasing {
+                Verdict::Supported
+            } else if ends {
+                Verdict::Partly
+            } else {
+                Verdict::NotSupported
+            };
+            let listed: Vec<String> = order
+                .iter()
+                .zip(&v)
+                .map(|(m, x)| format!("{} {x:.3}", m.title()))
+                .collect();
+            (
+                verdict,
+                format!(
+                    "Mean R²: {} (paper: 0.593 < 0.695 < 0.712 < 0.720). Rule: same order supported; \"both\" best and MothPy-3D worst partly.",
+                    listed.join(", ")
+                ),
+            )
+        }
+        _ => (Verdict::Undecided, "Table 1 is incomplete.".into()),
+    };
+    Claim { id: 'd', text: "Each modification improves the fit: MothPy-3D < + noisy input < + bounded acceleration < + both (Table 1, R²)".into(), verdict, evidence }
+}
+
+/// Claim (e): among the 2D projections XY fits best (Table 2). Supported when XY's mean R² is
+/// above both XZ's and YZ's; partly when above one.
+pub fn claim_xy_best(report: &Report) -> Claim {
+    let r2 = |axes: Axes| {
+        report
+            .table2
+            .iter()
+            .find(|c| c.config.model == Model::Plane2d && c.config.axes == axes)
+            .map(|c| c.r2.mean)
+    };
+    let (verdict, evidence) = match (r2(Axes::Xy), r2(Axes::Xz), r2(Axes::Yz)) {
+        (Some(xy), Some(xz), Some(yz)) => {
+            let beats = usize::from(xy > xz) + usize::from(xy > yz);
+            let verdict = [Verdict::NotSupported, Verdict::Partly, Verdict::Supported][beats];
+            (
+                verdict,
+                format!(
+                    "Mean R² of the 2D model: XY {xy:.3}, XZ {xz:.3}, YZ {yz:.3} (paper: 0.570, 0.548, 0.539). Rule: XY above both supported, above one partly."
+                ),
+            )
+        }
+        _ => (Verdict::Undecided, "Table 2 is incomplete.".into()),
+    };
+    Claim {
+        id: 'e',
+        text: "The XY projection fits better than XZ and YZ (Table 2)".into(),
+        verdict,
+        evidence,
+    }
+}
+
+/// Every claim of the paper, judged on a study's results.
+pub fn study_claims(r: &StudyResults) -> Vec<Claim> {
+    vec![
+        claim_eer_falls_near_source(&r.eer),
+        claim_disturbance_raises_near_eer(&r.eer),
+        claim_segmentation_accuracy(&r.segmentation, &r.rule.to_string()),
+        claim_table1_ordering(&r.fit_report),
+        claim_xy_best(&r.fit_report),
+    ]
+}
+
+/// Markdown headings of a sub-report demoted by two levels (`# ` → `### `).
+fn demote(md: &str) -> String {
+    md.lines()
+        .map(|l| {
+            if l.starts_with('#') {
+                format!("##{l}\n")
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect()
+}
+
+fn figure_link(s: &mut String, name: &str, caption: &str) {
+    let _ = writeln!(
+        s,
+        "![{caption}](figures/{name}.png)\n\n*{caption}* ([SVG](figures/{name}.svg))\n"
+    );
+}
+
+/// The whole study report.
+pub fn study_markdown(r: &StudyResults) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# mothnav study report\n");
+    let _ = writeln!(
+        s,
+        "{} simulated flights per condition, seed {}. Every number below is recomputed by `mothnav study --flights {} --seed {}`; every verdict states its rule (significance level {ALPHA}).\n",
+        r.flights, r.seed, r.flights, r.seed
+    );
+
+    let _ = writeln!(s, "## The paper's claims\n");
+    for c in study_claims(r) {
+        s.push_str(&c.markdown());
+    }
+    let truth = [
+        claim_eer_falls_near_source(&r.eer_truth),
+        claim_disturbance_raises_near_eer(&r.eer_truth),
+    ];
+    let _ = writeln!(
+        s,
+        "\nThe same two EER claims on the simulator's ground-truth phases instead of the segmentation's labels (does the navigator itself behave so?):\n"
+    );
+    for c in &truth {
+        s.push_str(&c.markdown());
+    }
+
+    let _ = writeln!(
+        s,
+        "\n## Flights\n\n| condition | flights | reached the source | mean duration (s) |\n|---|---|---|---|"
+    );
+    for o in &r.outcomes {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} ({:.1} %) | {:.2} |",
+            o.condition,
+            o.flights,
+            o.reached,
+            100.0 * o.reached as f64 / o.flights.max(1) as f64,
+            o.mean_duration_s
+        );
+    }
+    figure_link(
+        &mut s,
+        "flight_undisturbed",
+        "Paper Fig. 3: the first undisturbed flight, top and side view, coloured by the segmentation's labels",
+    );
+    figure_link(
+        &mut s,
+        "flight_undisturbed_truth",
+        "The same flight coloured by the simulator's ground-truth phases",
+    );
+    figure_link(
+        &mut s,
+        "flight_disturbed",
+        "The first disturbed flight (cylinder in grey)",
+    );
+    figure_link(
+        &mut s,
+        "flight_disturbed_truth",
+        "The same disturbed flight coloured by the simulator's phases",
+    );
+
+    let _ = writeln!(
+        s,
+        "## Segmentation\n\nExact dynamic program, model selection `{}`; accuracy against the simulator's phases (wait samples excluded), change points matched within the default tolerance.\n\n| condition | samples | accuracy | change-point precision | recall | mean segments |\n|---|---|---|---|---|---|",
+        r.rule
+    );
+    for c in &r.segmentation {
+        let pct = |v: Option<f64>| v.map_or("–".into(), |v| format!("{:.2} %", 100.0 * v));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {:.1} |",
+            c.condition,
+            c.score.samples,
+            pct(c.score.accuracy()),
+            pct(c.score.precision()),
+            pct(c.score.recall()),
+            c.mean_k
+        );
+    }
+
+    let _ = writeln!(
+        s,
+        "\n## Exploration rate against distance (segmentation labels)\n\n{}",
+        eer_markdown(&r.eer)
+    );
+    figure_link(
+        &mut s,
+        "eer_vs_distance",
+        "Paper Fig. 4: EER against distance, mean ± std over flights",
+    );
+    figure_link(
+        &mut s,
+        "eer_histogram",
+        "Paper Fig. 5: per-flight mean EER with a Gaussian KDE",
+    );
+    let _ = writeln!(
+        s,
+        "## Exploration rate against distance (ground-truth phases)\n\n{}",
+        eer_markdown(&r.eer_truth)
+    );
+    figure_link(
+        &mut s,
+        "eer_vs_distance_truth",
+        "EER against distance from the simulator's phases",
+    );
+    figure_link(
+        &mut s,
+        "eer_histogram_truth",
+        "Per-flight mean EER from the simulator's phases",
+    );
+
+    let _ = writeln!(
+        s,
+        "## Ablation: fitting the simulator to measured flights\n\nMeasured flights: {}. Each configuration's mean route averages {} simulated runs per measured flight (the paper: 100; fewer here to keep the study within its time bar).\n",
+        r.measured_source, r.fit_runs
+    );
+    for part in [
+        r.fit_report.table1_markdown(),
+        r.fit_report.table2_markdown(),
+        r.fit_report.anderson_darling_markdown(),
+        r.fit_report.pca_markdown(),
+    ] {
+        s.push_str(&demote(&part));
+        s.push('\n');
+    }
+
+    let _ = writeln!(
+        s,
+        "## Strategy competition\n\n{}",
+        crate::compete::compete_markdown(&r.compete, r.compete_seed)
+    );
+    figure_link(
+        &mut s,
+        "competition",
+        "Success rate of each strategy preset at each turbulence intensity",
+    );
+
+    let _ = writeln!(s, "## Plume snapshots\n");
+    figure_link(
+        &mut s,
+        "plume_undisturbed",
+        "Undisturbed plume at t = 0, z = 0",
+    );
+    figure_link(
+        &mut s,
+        "plume_disturbed",
+        "Disturbed plume (cylinder wake) at t = 0, z = 0",
+    );
+
+    let _ = writeln!(
+        s,
+        "## Files\n\n`eer.csv` (segmentation labels) and `eer_truth.csv` (ground truth): `condition,distance_m,eer_mean,eer_std,n_flights`; `flight_eer.csv`: per-flight mean/near/far EER; `segmentation.csv`; `fit.csv`, `table1.csv`, `table2.csv`, `anderson_darling.csv`, `pca.csv`; `compete.csv`; `figures/*.png|svg`."
+    );
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eer::{EerConfig, LabelledFlight, analyse};
+
+    /// Flights along the x axis from 1.2 m to the source, exploring with probability rising in
+    /// distance (deterministic pattern); the disturbed ones explore more below 0.6 m.
+    fn flights(
+        n: usize,
+        near_boost: f64,
+        condition: Condition,
+        offset: usize,
+    ) -> Vec<LabelledFlight> {
+        (0..n)
+            .map(|f| {
+                let samples = (0..240)
+                    .map(|i| {
+                        let d = 1.2 * (1.0 - i as f64 / 240.0);
+                        let p = 0.2 + 0.4 * d + if d < 0.6 { near_boost } else { 0.0 };
+                        // A low-discrepancy sequence decides each label.
+                        let u = ((i * 37 + (f + offset) * 101) % 97) as f64 / 97.0;
+                        ([d, 0.0, 0.0], Some(u < p))
+                    })
+                    .collect::<Vec<_>>();
+                let pos: Vec<[f64; 3]> = samples.iter().map(|s| s.0).collect();
+                LabelledFlight::new(
+                    &format!("{condition}{f}"),
+                    condition,
+                    &pos,
+                    samples.iter().map(|s| s.1),
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn verdicts_follow_the_numbers() {
+        let mut all = flights(30, 0.0, Condition::Undisturbed, 0);
+        all.extend(flights(30, 0.25, Condition::Disturbed, 7));
+        let a = analyse(&all, &EerConfig::default());
+        // The disturbed boost cancels the fall in that condition only (far 0.58 vs near 0.57).
+        let ca = claim_eer_falls_near_source(&a);
+        assert_eq!(ca.verdict, Verdict::Partly, "{}", ca.evidence);
+        let mut milder = flights(30, 0.0, Condition::Undisturbed, 0);
+        milder.extend(flights(30, 0.1, Condition::Disturbed, 7));
+        let ca = claim_eer_falls_near_source(&analyse(&milder, &EerConfig::default()));
+        assert_eq!(ca.verdict, Verdict::Supported, "{}", ca.evidence);
+        let cb = claim_disturbance_raises_near_eer(&a);
+        assert_eq!(cb.verdict, Verdict::Supported, "{}", cb.evidence);
+        assert!(
+            cb.markdown()
+                .starts_with("- (b) Disturbed flow raises EER near the source — **supported**.")
+        );
+
+        // Swap the roles: now the undisturbed flights explore more near the source.
+        let mut swapped = flights(30, 0.25, Condition::Undisturbed, 0);
+        swapped.extend(flights(30, 0.0, Condition::Disturbed, 7));
+        let b = analyse(&swapped, &EerConfig::default());
+        assert_eq!(
+            claim_disturbance_raises_near_eer(&b).verdict,
+            Verdict::NotSupported
+        );
+
+        // One condition only: (b) cannot be decided.
+        let c = analyse(
+            &flights(5, 0.0, Condition::Undisturbed, 0),
+            &EerConfig::default(),
+        );
+        assert_eq!(
+            claim_disturbance_raises_near_eer(&c).verdict,
+            Verdict::Undecided
+        );
+        assert!(eer_markdown(&c).contains("| undisturbed | 5 |"));
+    }
+}

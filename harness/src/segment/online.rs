@@ -1,0 +1,339 @@
+//! Online exploration/exploitation labels for recorded tracks: the navigator's streaming
+//! [`Detector`] run over a track's positions, one sample at a time (`mothnav segment --solver
+//! online`).
+//!
+//! The detector sees what a tracker gives: positions. Each sample's velocity is the backward
+//! difference `(p[i] − p[i−1])/dt` (causal, so the labels are what the detector would have said
+//! live; the first sample's velocity is zero), computed in `f64` and handed over in `f32`.
+//!
+//! Evaluation against a ground truth (simulated flights):
+//! * per-sample agreement, as [`accuracy::evaluate`] (wait samples excluded);
+//! * the delay after every true switch: the truth's labels with `wait` counted as exploration
+//!   (the detector starts in Explore, so the first detection is a switch to Exploit), and for a
+//!   switch at sample `i` to label `L`, the delay is `j − i` for the first `j ≥ i` labelled `L`
+//!   before the truth switches again; a switch the detector never follows is *missed*. The
+//!   median delay counts misses as infinitely late, so it is finite only while fewer than half
+//!   the switches are missed. It is reported over all switches and over the switches into a
+//!   phase lasting at least [`LASTING_S`].
+
+use super::accuracy::{self, Score};
+use super::report::{self, FlightLabels};
+use super::select::Rule;
+use super::{Label, SegmentConfig, Segmentation, Solver};
+use crate::tracks::Track;
+use mothnav_navigator::{Detector, DetectorConfig, DetectorConfigError, EePhase, Phase, Vec3};
+use serde_json::{Value, json};
+
+/// The detector's label for every sample of a track sampled every `dt` s.
+pub fn label_positions(
+    pos: &[[f64; 3]],
+    dt: f64,
+    cfg: &DetectorConfig,
+) -> Result<Vec<Label>, DetectorConfigError> {
+    let mut det = Detector::<f32>::new(cfg, dt as f32)?;
+    let mut prev = pos.first().copied();
+    Ok(pos
+        .iter()
+        .map(|p| {
+            let q = prev.replace(*p).unwrap_or(*p);
+            let v = Vec3::new(
+                ((p[0] - q[0]) / dt) as f32,
+                ((p[1] - q[1]) / dt) as f32,
+                ((p[2] - q[2]) / dt) as f32,
+            );
+            match det.push(v) {
+                EePhase::Explore => Label::Explore,
+                EePhase::Exploit => Label::Exploit,
+            }
+        })
+        .collect())
+}
+
+/// A switch of the ground truth and how the detector followed it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Switch {
+    /// Samples until the detector showed the new label; `None` if it did not before the truth
+    /// switched again (or the track ended).
+    pub delay: Option<usize>,
+    /// Samples the truth stayed in the new label.
+    pub run: usize,
+}
+
+/// Every switch of `truth` (wait counted as exploration) and how `predicted` followed it.
+pub fn switch_delays(truth: &[Phase], predicted: &[Label]) -> Vec<Switch> {
+    let n = truth.len().min(predicted.len());
+    let ee = |p: Phase| {
+        if p == Phase::Exploit {
+            Label::Exploit
+        } else {
+            Label::Explore
+        }
+    };
+    let switches: Vec<usize> = (1..n)
+        .filter(|&i| ee(truth[i]) != ee(truth[i - 1]))
+        .collect();
+    switches
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| {
+            let end = switches.get(k + 1).copied().unwrap_or(n);
+            let want = ee(truth[i]);
+            Switch {
+                delay: (i..end).position(|j| predicted[j] == want),
+                run: end - i,
+            }
+        })
+        .collect()
+}
+
+/// The median of `delays` (misses count as +∞; the mean of the two middle values for an even
+/// count); `None` for no switches.
+pub fn median_delay(delays: &[Option<f64>]) -> Option<f64> {
+    let mut d: Vec<f64> = delays.iter().map(|d| d.unwrap_or(f64::INFINITY)).collect();
+    if d.is_empty() {
+        return None;
+    }
+    d.sort_by(f64::total_cmp);
+    let m = d.len() / 2;
+    Some(if d.len() % 2 == 1 {
+        d[m]
+    } else {
+        0.5 * (d[m - 1] + d[m])
+    })
+}
+
+/// The online detector's record on a set of flights.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OnlineEval {
+    /// Agreement with the ground truth (wait samples excluded), pooled over flights.
+    pub truth: Score,
+    /// Samples where the online label equals the offline segmentation's.
+    pub offline_agree: u64,
+    /// Samples compared with the offline segmentation.
+    pub offline_samples: u64,
+    /// Delay after every true switch, in seconds (`None` = missed), in flight order.
+    pub delays_s: Vec<Option<f64>>,
+    /// How long the truth stayed in the new phase after each switch, s.
+    pub runs_s: Vec<f64>,
+}
+
+impl OnlineEval {
+    /// Adds one flight: its `truth` (if known), the `offline` labels (if computed), the online
+    /// labels and the sampling interval.
+    pub fn add(
+        &mut self,
+        truth: Option<&[Phase]>,
+        offline: Option<&[Label]>,
+        online: &[Label],
+        dt: f64,
+        tolerance: usize,
+    ) {
+        if let Some(truth) = truth {
+            self.truth
+                .add(&accuracy::evaluate(truth, online, tolerance));
+            for sw in switch_delays(truth, online) {
+                self.delays_s.push(sw.delay.map(|s| s as f64 * dt));
+                self.runs_s.push(sw.run as f64 * dt);
+            }
+        }
+        if let Some(offline) = offline {
+            let n = offline.len().min(online.len());
+            self.offline_agree += offline.iter().zip(online).filter(|(a, b)| a == b).count() as u64;
+            self.offline_samples += n as u64;
+        }
+    }
+
+    /// Per-sample agreement with the offline segmentation; `None` if none was compared.
+    pub fn offline_agreement(&self) -> Option<f64> {
+        (self.offline_samples > 0).then(|| self.offline_agree as f64 / self.offline_samples as f64)
+    }
+
+    /// Median delay after a true switch into a phase that lasts at least `min_run_s`, s (+∞
+    /// when half or more of those are missed).
+    pub fn median_delay_s(&self, min_run_s: f64) -> Option<f64> {
+        median_delay(&self.lasting(min_run_s).collect::<Vec<_>>())
+    }
+
+    /// Share of the true switches into a phase lasting at least `min_run_s` that the detector
+    /// never followed; `None` without such switches.
+    pub fn missed(&self, min_run_s: f64) -> Option<f64> {
+        let (n, missed) = self
+            .lasting(min_run_s)
+            .fold((0, 0), |(n, m), d| (n + 1, m + usize::from(d.is_none())));
+        (n > 0).then(|| missed as f64 / n as f64)
+    }
+
+    fn lasting(&self, min_run_s: f64) -> impl Iterator<Item = Option<f64>> + '_ {
+        self.delays_s
+            .iter()
+            .zip(&self.runs_s)
+            .filter(move |&(_, &r)| r >= min_run_s)
+            .map(|(&d, _)| d)
+    }
+}
+
+/// Labels one track (see [`label_positions`]); errors name the flight.
+pub fn label_track(track: &Track, dt: f64, cfg: &DetectorConfig) -> Result<Vec<Label>, String> {
+    label_positions(&track.pos, dt, cfg).map_err(|e| format!("flight `{}`: {e}", track.flight))
+}
+
+/// Labels every track online and compares with the ground truth (where the tracks have it)
+/// and with the offline segmentation (exact solver, `rule`), which also checks each track's
+/// sampling. Returns the labels (as [`FlightLabels`]; an online labelling has no objective,
+/// so its `score` is NaN) and the summary for `summary.json`.
+pub fn segment_tracks(
+    tracks: &[Track],
+    cfg: &SegmentConfig,
+    detector: &DetectorConfig,
+    rule: Rule,
+) -> Result<(Vec<FlightLabels>, Value), String> {
+    let offline = report::segment_tracks(tracks, cfg, Solver::Exact, rule, 0)?;
+    let mut eval = OnlineEval::default();
+    let mut out = Vec::with_capacity(tracks.len());
+    let mut flights = Vec::with_capacity(tracks.len());
+    for (track, off) in tracks.iter().zip(&offline) {
+        let labels = label_track(track, off.dt, detector)?;
+        let tol = (cfg.tolerance_s / off.dt).round() as usize;
+        let truth = track.phase.as_deref();
+        let mut one = OnlineEval::default();
+        one.add(truth, Some(&off.segmentation.labels), &labels, off.dt, tol);
+        eval.add(truth, Some(&off.segmentation.labels), &labels, off.dt, tol);
+        let switch_indices: Vec<usize> = (1..labels.len())
+            .filter(|&i| labels[i] != labels[i - 1])
+            .collect();
+        flights.push(json!({
+            "flight": track.flight,
+            "samples": track.len(),
+            "dt": off.dt,
+            "switch_times": switch_indices.iter().map(|&i| track.t[i]).collect::<Vec<_>>(),
+            "accuracy": one.truth.accuracy(),
+            "offline_agreement": one.offline_agreement(),
+            "median_delay_s": one.median_delay_s(0.0).map(finite_or_null),
+        }));
+        let segmentation = Segmentation {
+            k: switch_indices.len() + 1,
+            labels,
+            score: f64::NAN,
+            switch_indices,
+        };
+        out.push(FlightLabels {
+            segmentation,
+            dt: off.dt,
+            score: truth.map(|_| one.truth),
+        });
+    }
+    let summary = json!({
+        "solver": "online",
+        "detector": {
+            "tau_s": detector.tau,
+            "exploit_above": detector.exploit_above,
+            "explore_below": detector.explore_below,
+            "min_speed_m_s": detector.min_speed,
+            "min_dwell_s": detector.min_dwell,
+            "upwind": [detector.upwind.x, detector.upwind.y, detector.upwind.z],
+        },
+        "offline_reference": { "solver": "exact", "select": rule.to_string(), "config": cfg },
+        "flights": flights,
+        "accuracy": eval.truth.accuracy(),
+        "accuracy_samples": eval.truth.samples,
+        "offline_agreement": eval.offline_agreement(),
+        "median_delay_s": eval.median_delay_s(0.0).map(finite_or_null),
+        "switches": eval.delays_s.len(),
+        "missed_switches": eval.missed(0.0),
+        "lasting_switches": {
+            "min_run_s": LASTING_S,
+            "count": eval.runs_s.iter().filter(|&&r| r >= LASTING_S).count(),
+            "median_delay_s": eval.median_delay_s(LASTING_S).map(finite_or_null),
+            "missed": eval.missed(LASTING_S),
+        },
+        "change_points": {
+            "tolerance_s": cfg.tolerance_s,
+            "precision": eval.truth.precision(),
+            "recall": eval.truth.recall(),
+        },
+    });
+    Ok((out, summary))
+}
+
+/// Shortest phase whose onset the summary's `lasting_switches` counts, s: a phase briefer
+/// than the 0.2 s delay bar is over before a detector meeting the bar must have followed it
+/// (a one-tick odor hit gives a surge of two ticks that bounded acceleration cannot even show).
+pub const LASTING_S: f64 = 0.2;
+
+/// JSON has no infinity: a median delay of +∞ (half the switches missed) is written as null.
+fn finite_or_null(x: f64) -> Value {
+    if x.is_finite() { json!(x) } else { Value::Null }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use Label::{Exploit as T, Explore as R};
+    use Phase::{Exploit as X, Explore as E, Wait as W};
+
+    #[test]
+    fn delays_by_hand() {
+        // Truth switches at 2 (wait→exploit), 5 (→explore), 7 (→exploit).
+        let truth = [W, W, X, X, X, E, E, X, X, X];
+        let pred = [R, R, R, T, T, T, R, R, R, R];
+        // 2→3: 1 sample; 5→6: 1; 7: never exploit again before the end → missed.
+        let sw = |delay, run| Switch { delay, run };
+        assert_eq!(
+            switch_delays(&truth, &pred),
+            vec![sw(Some(1), 3), sw(Some(1), 2), sw(None, 3)]
+        );
+        let mut eval = OnlineEval::default();
+        eval.add(Some(&truth), None, &pred, 0.5, 0);
+        assert_eq!(eval.median_delay_s(0.0), Some(0.5));
+        assert_eq!(eval.missed(0.0), Some(1.0 / 3.0));
+        // Only the runs of ≥ 1.5 s (3 samples): one followed after 0.5 s, one missed.
+        assert_eq!(eval.median_delay_s(1.5), Some(f64::INFINITY));
+        assert_eq!(eval.missed(1.5), Some(0.5));
+        assert_eq!(median_delay(&[Some(1.0), Some(1.0), None]), Some(1.0));
+        assert_eq!(median_delay(&[Some(1.0), None]), Some(f64::INFINITY));
+        assert_eq!(
+            median_delay(&[Some(4.0), Some(1.0), Some(2.0), Some(8.0)]),
+            Some(3.0)
+        );
+        assert_eq!(median_delay(&[]), None);
+    }
+
+    /// A hand-made track: 2 s straight upwind at 0.4 m/s, then 2 s of 0.5 s crosswind legs.
+    /// The detector must agree on ≥ 90 % of samples and follow the switch within 0.2 s.
+    #[test]
+    fn surge_then_cast_track() {
+        let dt = 1.0 / 75.0;
+        let (mut pos, mut truth) = (vec![[2.0, 0.0, 0.0]], vec![X]);
+        for i in 1..300 {
+            let [x, y, z] = pos[i - 1];
+            let (vx, vy) = if i < 150 {
+                (-0.4, 0.0)
+            } else if ((i - 150) / 37) % 2 == 0 {
+                (0.0, 0.4)
+            } else {
+                (0.0, -0.4)
+            };
+            pos.push([x + vx * dt, y + vy * dt, z]);
+            truth.push(if i < 150 { X } else { E });
+        }
+        let labels = label_positions(&pos, dt, &DetectorConfig::default()).unwrap();
+        let mut eval = OnlineEval::default();
+        eval.add(Some(&truth), Some(&labels), &labels, dt, 0);
+        assert!(eval.truth.accuracy().unwrap() >= 0.9, "{:?}", eval.truth);
+        // Two switches: the start (wait is absent here, so none at 0) and the one at 150.
+        assert_eq!(eval.delays_s.len(), 1);
+        assert!(
+            eval.median_delay_s(0.0).unwrap() <= 0.2,
+            "{:?}",
+            eval.delays_s
+        );
+        assert_eq!(eval.offline_agreement(), Some(1.0));
+        assert_eq!(eval.missed(0.0), Some(0.0));
+    }
+
+    #[test]
+    fn bad_dt_is_an_error() {
+        let err = label_positions(&[[0.0; 3]; 3], 0.0, &DetectorConfig::default()).unwrap_err();
+        assert_eq!(err, DetectorConfigError::Dt(0.0));
+    }
+}

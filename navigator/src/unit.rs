@@ -1,0 +1,38 @@
+//! Length control without square roots.
+
+use crate::{Scalar, Vec3};
+
+/// One Newton step of `v / |v|`: `v · (3 − |v|²) / 2`.
+///
+/// For `|v|² = q` the result has squared length `q (3 − q)² / 4`, which is at most 1 for every
+/// `q ≥ 0` (equal only at `q = 1`), and it takes a length error `ε` to about `1.5 ε²`. So it
+/// both enforces `|result| ≤ 1` (to rounding) and repairs the length error of an approximate
+/// `sqrt` backend (micromath's is a few percent). Inputs with `q ≥ 3` (never produced by the
+/// navigator) give the zero vector rather than a reversed one.
+#[inline]
+pub(crate) fn toward_unit<S: Scalar>(v: Vec3<S>) -> Vec3<S> {
+    let k = S::from_f32(1.5) - S::from_f32(0.5) * v.norm_sq();
+    v.scale(k.max(S::ZERO))
+}
+
+/// `v` itself when `|v|² ≤ 1 + 1e-6`, else [`toward_unit`]`(v)`: `|result| ≤ 1 + 5e-7` for
+/// every input, at the cost of a dot product when `v` is already short enough (always, with
+/// `libm`, whose unit vectors are exact to a few ulps, so their bits are left untouched).
+#[inline]
+pub(crate) fn at_most_unit<S: Scalar>(v: Vec3<S>) -> Vec3<S> {
+    if v.norm_sq() > S::from_f32(1.0 + 1e-6) {
+        toward_unit(v)
+    } else {
+        v
+    }
+}
+
+/// `true` when `f32` square roots are approximate (`micromath` without `libm`); `libm`'s are
+/// correctly rounded, so normalised vectors need no repair.
+const APPROXIMATE_SQRT: bool = !cfg!(feature = "libm");
+
+/// [`toward_unit`] where the `sqrt` backend is approximate; `v` unchanged otherwise.
+#[inline]
+pub(crate) fn repair<S: Scalar>(v: Vec3<S>) -> Vec3<S> {
+    if APPROXIMATE_SQRT { toward_unit(v) } else { v }
+}

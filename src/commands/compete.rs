@@ -1,0 +1,52 @@
+//! `mothnav compete`: MothPy's strategy competition across meander amplitudes.
+
+use crate::commands::simulate::{load_scenario, progress_bar};
+use anyhow::{Context, bail};
+use mothnav_harness::compete::{DEFAULT_MEANDERS, compete, compete_markdown, write_compete_csv};
+use mothnav_harness::output::Staged;
+use mothnav_navigator::Preset;
+use std::path::PathBuf;
+
+/// Arguments of `mothnav compete`.
+#[derive(Debug, clap::Args)]
+pub struct CompeteArgs {
+    /// Flights per strategy and meander amplitude.
+    #[arg(long, default_value_t = 200)]
+    pub flights: usize,
+    /// Seed of every random stream (the same for every cell).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Meander amplitudes (wind turbulence intensities), comma-separated.
+    #[arg(long, value_delimiter = ',', default_values_t = DEFAULT_MEANDERS)]
+    pub meanders: Vec<f64>,
+    /// Base scenario TOML file (its turbulence intensity and strategy are varied).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Output directory: compete.csv and compete.md.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `mothnav compete`.
+pub fn run(args: CompeteArgs) -> anyhow::Result<()> {
+    if args.flights == 0 {
+        bail!("--flights must be at least 1");
+    }
+    if args.meanders.is_empty() {
+        bail!("--meanders needs at least one value");
+    }
+    let base = load_scenario(args.config.as_deref())?;
+    let mut stage = Staged::new(&args.out)?;
+    let total = (args.flights * args.meanders.len() * Preset::ALL.len()) as u64;
+    let bar = progress_bar(total, "flights");
+    let rows = compete(&base, &args.meanders, args.flights, args.seed, Some(&bar))?;
+    bar.finish_and_clear();
+    stage.write_with("compete.csv", |w| write_compete_csv(w, &rows))?;
+    let markdown = compete_markdown(&rows, args.seed);
+    stage.write_bytes("compete.md", markdown.as_bytes())?;
+    stage
+        .commit()
+        .with_context(|| format!("cannot write into {}", args.out.display()))?;
+    print!("{markdown}");
+    Ok(())
+}

@@ -1,0 +1,120 @@
+//! `mothnav eer`: exploration rate against distance from the source, with its figures.
+
+use anyhow::{Context, bail};
+use mothnav_harness::condition::Condition;
+use mothnav_harness::eer::{self, EerConfig};
+use mothnav_harness::figures;
+use mothnav_harness::output::Staged;
+use mothnav_harness::report;
+use mothnav_harness::tracks::read_tracks_csv;
+use std::path::PathBuf;
+
+/// Arguments of `mothnav eer`.
+#[derive(Debug, clap::Args)]
+pub struct EerArgs {
+    /// Labels file `flight,t,phase` (from `mothnav segment`); or, given alone, a tracks file
+    /// that also has a `phase` column (e.g. `mothnav simulate`'s ground truth).
+    pub labels: PathBuf,
+    /// Tracks file `flight,t,x,y,z[,condition]` (from `mothnav simulate`); labels are joined to
+    /// it on flight and time.
+    pub tracks: Option<PathBuf>,
+    /// Condition of flights whose tracks have no `condition` column.
+    #[arg(long, value_parser = |s: &str| s.parse::<Condition>())]
+    pub condition: Option<Condition>,
+    /// Spacing of the annulus centres, m.
+    #[arg(long, default_value_t = EerConfig::default().step_m)]
+    pub step: f64,
+    /// Half-width of each annulus, m.
+    #[arg(long, default_value_t = EerConfig::default().half_width_m)]
+    pub half_width: f64,
+    /// Distance below which a sample is near the source, m.
+    #[arg(long, default_value_t = EerConfig::default().near_m)]
+    pub near: f64,
+    /// Output directory: eer.csv, flight_eer.csv, eer.md, figures/.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `mothnav eer`.
+pub fn run(args: EerArgs) -> anyhow::Result<()> {
+    let cfg = EerConfig {
+        half_width_m: args.half_width,
+        step_m: args.step,
+        near_m: args.near,
+        ..EerConfig::default()
+    };
+    cfg.validate().map_err(|e| {
+        anyhow::anyhow!(
+            e.replace("eer.step_m", "--step")
+                .replace("eer.half_width_m", "--half-width")
+                .replace("eer.near_m", "--near")
+        )
+    })?;
+    let flights = match &args.tracks {
+        Some(tracks_path) => {
+            let tracks = read_tracks_csv(tracks_path)?;
+            let origin = args.labels.display().to_string();
+            let file = std::fs::File::open(&args.labels)
+                .with_context(|| format!("cannot open {origin}"))?;
+            let labels = eer::parse_labels_csv(file, &origin)?;
+            eer::join_labels(
+                &tracks,
+                &tracks_path.display().to_string(),
+                &labels,
+                &origin,
+                args.condition,
+            )?
+        }
+        None => {
+            let tracks = read_tracks_csv(&args.labels)?;
+            eer::from_phased_tracks(&tracks, &args.labels.display().to_string(), args.condition)?
+        }
+    };
+    if flights.iter().all(|f| f.samples.is_empty()) {
+        bail!("no sample is labelled explore or exploit");
+    }
+    let analysis = eer::analyse(&flights, &cfg);
+
+    let mut stage = Staged::new(&args.out)?;
+    stage.write_with("eer.csv", |w| eer::write_curve_csv(w, &analysis))?;
+    stage.write_with("flight_eer.csv", |w| {
+        eer::write_flights_csv(w, &analysis.flights)
+    })?;
+    let claims = [
+        report::claim_eer_falls_near_source(&analysis),
+        report::claim_disturbance_raises_near_eer(&analysis),
+    ];
+    let mut md = format!(
+        "# Exploration rate against distance\n\n{}\n",
+        report::eer_markdown(&analysis)
+    );
+    for c in &claims {
+        md.push_str(&c.markdown());
+    }
+    md.push_str("\n![EER vs distance](figures/eer_vs_distance.png)\n\n![Per-flight mean EER](figures/eer_histogram.png)\n");
+    stage.write_bytes("eer.md", md.as_bytes())?;
+    for fig in figures::eer_figures(&analysis, "EER")? {
+        fig.stage(&mut stage, "figures")?;
+    }
+    stage
+        .commit()
+        .with_context(|| format!("cannot write into {}", args.out.display()))?;
+
+    println!("{}", eer::definition(&cfg));
+    for c in &analysis.conditions {
+        println!(
+            "{}: {} flights, per-flight mean EER {:.3} ± {:.3}",
+            c.condition, c.n_flights, c.mean_eer.0, c.mean_eer.1
+        );
+    }
+    for c in &claims {
+        println!(
+            "({}) {}: {}",
+            c.id,
+            c.text,
+            c.verdict.as_str().trim_matches('*')
+        );
+    }
+    println!("wrote {}", args.out.join("eer.csv").display());
+    Ok(())
+}

@@ -1,0 +1,83 @@
+//! `mothnav fit`: fit the simulator's configurations to measured flights (paper Table 1 and 2).
+
+use anyhow::{Context, bail};
+use mothnav_harness::fit::report::{Report, write_fit_csv};
+use mothnav_harness::fit::transform::Affine;
+use mothnav_harness::fit::{FitOptions, fit_flights};
+use mothnav_harness::output::Staged;
+use mothnav_harness::tracks::{ReadOptions, read_tracks_csv_with};
+use std::path::PathBuf;
+
+use super::simulate::{load_scenario, progress_bar};
+
+/// Arguments of `mothnav fit`.
+#[derive(Debug, clap::Args)]
+pub struct FitArgs {
+    /// Measured tracks CSV: `flight,t,x,y,z` and optional `condition` (undisturbed|disturbed).
+    pub measured: PathBuf,
+    /// Simulated runs averaged into each mean route (the paper's 100).
+    #[arg(long, default_value_t = 100)]
+    pub runs: usize,
+    /// Seed of every random stream.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Scenario TOML of the full model (its bounded acceleration and sensor noise are the ones
+    /// the ablation switches on and off; defaults for anything it leaves out).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Affine transform TOML (`matrix`, `offset`) from the tracker's frame into the
+    /// source-centred frame; without it the tracks must already be source-centred.
+    #[arg(long)]
+    pub transform: Option<PathBuf>,
+    /// DTW band radius as a fraction of each measured flight's length (1 = full DTW).
+    #[arg(long, default_value_t = 0.1)]
+    pub band: f64,
+    /// Largest allowed time step within a measured flight, s (a longer gap is an error).
+    #[arg(long, default_value_t = 0.5)]
+    pub max_gap: f64,
+    /// Output directory: fit.csv, table1/table2/anderson_darling/pca .md and .csv.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `mothnav fit`. Everything is read and validated before anything is written.
+pub fn run(args: FitArgs) -> anyhow::Result<()> {
+    if args.runs == 0 {
+        bail!("--runs must be at least 1");
+    }
+    if !(args.band.is_finite() && args.band >= 0.0) {
+        bail!("--band must be a finite fraction ≥ 0, got {}", args.band);
+    }
+    if !(args.max_gap.is_finite() && args.max_gap > 0.0) {
+        bail!("--max-gap must be a positive number of seconds, got {}", args.max_gap);
+    }
+    let scenario = load_scenario(args.config.as_deref())?;
+    let transform = args.transform.as_deref().map(Affine::load).transpose()?;
+    let read = ReadOptions { max_gap_s: Some(args.max_gap), ..ReadOptions::default() };
+    let mut measured = read_tracks_csv_with(&args.measured, read)?;
+    if measured.is_empty() {
+        bail!("{}: no flights", args.measured.display());
+    }
+    if let Some(t) = &transform {
+        measured.iter_mut().for_each(|track| t.apply_track(track));
+    }
+    let options = FitOptions { runs: args.runs, seed: args.seed, band_fraction: args.band, ..FitOptions::default() };
+    let bar = progress_bar(measured.len() as u64, "measured flights");
+    let fits = fit_flights(&measured, &scenario, &options, Some(&bar))?;
+    bar.finish_and_clear();
+    let report = Report::new(&fits, &measured, scenario.dt);
+
+    let mut stage = Staged::new(&args.out)?;
+    stage.write_with("fit.csv", |w| write_fit_csv(w, &fits))?;
+    stage.write_bytes("table1.md", report.table1_markdown().as_bytes())?;
+    stage.write_with("table1.csv", |w| Report::write_table_csv(w, &report.table1))?;
+    stage.write_bytes("table2.md", report.table2_markdown().as_bytes())?;
+    stage.write_with("table2.csv", |w| Report::write_table_csv(w, &report.table2))?;
+    stage.write_bytes("anderson_darling.md", report.anderson_darling_markdown().as_bytes())?;
+    stage.write_with("anderson_darling.csv", |w| report.write_anderson_darling_csv(w))?;
+    stage.write_bytes("pca.md", report.pca_markdown().as_bytes())?;
+    stage.write_with("pca.csv", |w| report.write_pca_csv(w))?;
+    stage.commit().with_context(|| format!("cannot write into {}", args.out.display()))?;
+    print!("{}\n{}", report.table1_markdown(), report.table2_markdown());
+    Ok(())
+}

@@ -1,0 +1,180 @@
+//! `mothnav segment`: label every sample of a tracks file as exploration or exploitation.
+
+use anyhow::Context;
+use mothnav_harness::output::Staged;
+use mothnav_harness::segment::genetic::GaParams;
+use mothnav_harness::segment::hmm::HmmParams;
+use mothnav_harness::segment::report::{segment_tracks, summary_json, write_labels_csv};
+use mothnav_harness::segment::select::Rule;
+use mothnav_harness::segment::{SegmentConfig, Solver, online};
+use mothnav_harness::tracks::read_tracks_csv;
+use mothnav_navigator::DetectorConfig;
+use std::path::PathBuf;
+
+/// Arguments of `mothnav segment`.
+#[derive(Debug, clap::Args)]
+pub struct SegmentArgs {
+    /// Tracks CSV (`flight,t,x,y,z`, optional `phase` ground truth; other columns ignored).
+    pub tracks: PathBuf,
+    /// Solver: `exact` (dynamic program, global optimum for every k), `ga` (the paper's GA) or
+    /// `online` (the navigator's streaming detector, compared with `exact` and the truth).
+    #[arg(long, default_value = "exact", value_parser = parse_solver)]
+    pub solver: SolverArg,
+    /// Labelling rule: `hmm` (two-state HMM on the velocity heading; the solver is then not used),
+    /// or a rule for the number of segments of the solver's optima: `penalty` (default λ),
+    /// `penalty:LAMBDA`, or `elbow` (the paper's).
+    #[arg(long, default_value = "hmm", value_parser = str::parse::<Rule>)]
+    pub select: Rule,
+    /// Seed of the GA's random streams.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Shortest segment, s.
+    #[arg(long, default_value_t = SegmentConfig::default().min_segment_s)]
+    pub min_segment: f64,
+    /// Largest number of segments z.
+    #[arg(long, default_value_t = SegmentConfig::default().max_segments)]
+    pub max_segments: usize,
+    /// Change-point matching tolerance for the accuracy report, s.
+    #[arg(long, default_value_t = SegmentConfig::default().tolerance_s)]
+    pub tolerance: f64,
+    /// GA population size α.
+    #[arg(long, default_value_t = GaParams::default().population)]
+    pub population: usize,
+    /// GA elite fraction β, in (0, 1).
+    #[arg(long, default_value_t = GaParams::default().elite)]
+    pub elite: f64,
+    /// GA generations ζ.
+    #[arg(long, default_value_t = GaParams::default().generations)]
+    pub generations: usize,
+    /// HMM emission standard deviation σ of the upwind cosine (> 0).
+    #[arg(long, default_value_t = HmmParams::default().sigma)]
+    pub hmm_sigma: f64,
+    /// HMM mean dwell time τ in one label, s (> 0).
+    #[arg(long, default_value_t = HmmParams::default().dwell_s)]
+    pub hmm_dwell: f64,
+    /// Output directory: labels.csv, summary.json.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// `--solver`: an offline solver, or the online detector.
+#[derive(Clone, Copy, Debug)]
+pub enum SolverArg {
+    /// A segmentation solver.
+    Offline(Solver),
+    /// The streaming detector ([`mothnav_harness::segment::online`]).
+    Online,
+}
+
+fn parse_solver(s: &str) -> Result<SolverArg, String> {
+    match s {
+        "online" => Ok(SolverArg::Online),
+        _ => s
+            .parse()
+            .map(SolverArg::Offline)
+            .map_err(|e| format!("{e}, or `online`")),
+    }
+}
+
+impl SegmentArgs {
+    /// The segmentation settings, each checked against its allowed range.
+    fn config(&self) -> anyhow::Result<SegmentConfig> {
+        let check = |ok: bool, flag: &str, value: String, range: &str| {
+            if ok {
+                Ok(())
+            } else {
+                Err(anyhow::anyhow!("--{flag} {value}: must be {range}"))
+            }
+        };
+        check(
+            self.min_segment.is_finite() && self.min_segment >= 0.0,
+            "min-segment",
+            self.min_segment.to_string(),
+            "a finite number ≥ 0",
+        )?;
+        check(
+            self.max_segments >= 1,
+            "max-segments",
+            self.max_segments.to_string(),
+            "at least 1",
+        )?;
+        check(
+            self.tolerance.is_finite() && self.tolerance >= 0.0,
+            "tolerance",
+            self.tolerance.to_string(),
+            "a finite number ≥ 0",
+        )?;
+        check(
+            self.population >= 2,
+            "population",
+            self.population.to_string(),
+            "at least 2",
+        )?;
+        check(
+            self.elite > 0.0 && self.elite < 1.0,
+            "elite",
+            self.elite.to_string(),
+            "in (0, 1)",
+        )?;
+        check(
+            self.hmm_sigma.is_finite() && self.hmm_sigma > 0.0,
+            "hmm-sigma",
+            self.hmm_sigma.to_string(),
+            "a finite number > 0",
+        )?;
+        check(
+            self.hmm_dwell.is_finite() && self.hmm_dwell > 0.0,
+            "hmm-dwell",
+            self.hmm_dwell.to_string(),
+            "a finite number > 0",
+        )?;
+        Ok(SegmentConfig {
+            min_segment_s: self.min_segment,
+            max_segments: self.max_segments,
+            tolerance_s: self.tolerance,
+            ga: GaParams {
+                population: self.population,
+                elite: self.elite,
+                generations: self.generations,
+            },
+            hmm: HmmParams {
+                sigma: self.hmm_sigma,
+                dwell_s: self.hmm_dwell,
+            },
+        })
+    }
+}
+
+/// Runs `mothnav segment`.
+pub fn run(args: SegmentArgs) -> anyhow::Result<()> {
+    let cfg = args.config()?;
+    let tracks = read_tracks_csv(&args.tracks)?;
+    let in_file = |e: String| anyhow::anyhow!("{}: {e}", args.tracks.display());
+    let (labels, summary) = match args.solver {
+        SolverArg::Offline(solver) => {
+            let labels =
+                segment_tracks(&tracks, &cfg, solver, args.select, args.seed).map_err(in_file)?;
+            let summary = summary_json(&tracks, &labels, &cfg, solver, args.select, args.seed);
+            (labels, summary)
+        }
+        SolverArg::Online => {
+            online::segment_tracks(&tracks, &cfg, &DetectorConfig::default(), args.select)
+                .map_err(in_file)?
+        }
+    };
+    let mut stage = Staged::new(&args.out)?;
+    stage.write_with("labels.csv", |w| write_labels_csv(w, &tracks, &labels))?;
+    let json = format!("{summary:#}\n");
+    stage.write_bytes("summary.json", json.as_bytes())?;
+    stage
+        .commit()
+        .context("cannot move the output files into place")?;
+    if let Some(acc) = summary.get("accuracy").and_then(|a| a.as_f64()) {
+        eprintln!(
+            "segmented {} flights; accuracy {:.2} %",
+            tracks.len(),
+            100.0 * acc
+        );
+    }
+    Ok(())
+}
