@@ -22,13 +22,28 @@ fn series(n: usize, phase: f64) -> Vec<[f64; 3]> {
 fn bench(c: &mut Criterion) {
     let (a, b) = (series(1000, 0.0), series(1000, 0.5));
     let mut g = c.benchmark_group("dtw_1000x1000_3d");
-    g.bench_function("distance_band_100", |bn| bn.iter(|| dtw::distance(black_box(&a), black_box(&b), Some(100))));
-    g.bench_function("distance_full", |bn| bn.iter(|| dtw::distance(black_box(&a), black_box(&b), None)));
-    g.bench_function("sq_distance_band_100_dtaidistance_cost", |bn| {
-        bn.iter(|| dtw::distance_with(black_box(&a), black_box(&b), Some(100), dtw::squared_euclidean))
+    g.bench_function("distance_band_100", |bn| {
+        bn.iter(|| dtw::distance(black_box(&a), black_box(&b), Some(100)))
     });
-    g.bench_function("path_band_100", |bn| bn.iter(|| dtw::warping_path(black_box(&a), black_box(&b), Some(100))));
-    g.bench_function("path_full", |bn| bn.iter(|| dtw::warping_path(black_box(&a), black_box(&b), None)));
+    g.bench_function("distance_full", |bn| {
+        bn.iter(|| dtw::distance(black_box(&a), black_box(&b), None))
+    });
+    g.bench_function("sq_distance_band_100_dtaidistance_cost", |bn| {
+        bn.iter(|| {
+            dtw::distance_with(
+                black_box(&a),
+                black_box(&b),
+                Some(100),
+                dtw::squared_euclidean,
+            )
+        })
+    });
+    g.bench_function("path_band_100", |bn| {
+        bn.iter(|| dtw::warping_path(black_box(&a), black_box(&b), Some(100)))
+    });
+    g.bench_function("path_full", |bn| {
+        bn.iter(|| dtw::warping_path(black_box(&a), black_box(&b), None))
+    });
     g.finish();
 }
 

@@ -1,4 +1,9 @@
 //! EER analysis of a default-sized study: 2 × 1000 flights of 700 labelled samples.
+//!
+//! Run briefly: `cargo bench --bench eer -- --warm-up-time 1 --measurement-time 3`.
+
+// `criterion_group!` defines an undocumented `pub fn`.
+#![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mothnav_harness::condition::Condition;

@@ -18,21 +18,50 @@ fn measured() -> Track {
     let t: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
     let pos = t
         .iter()
-        .map(|&t| [2.0 - 1.9 * t / 20.0, 0.15 * (std::f64::consts::PI * t).sin(), 0.05 * (0.5 * t).sin()])
+        .map(|&t| {
+            [
+                2.0 - 1.9 * t / 20.0,
+                0.15 * (std::f64::consts::PI * t).sin(),
+                0.05 * (0.5 * t).sin(),
+            ]
+        })
         .collect();
-    Track { flight: "bench".into(), condition: None, t, pos, vel: None, phase: None, odor: None }
+    Track {
+        flight: "bench".into(),
+        condition: None,
+        t,
+        pos,
+        vel: None,
+        phase: None,
+        odor: None,
+    }
 }
 
 fn bench(c: &mut Criterion) {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("one-thread pool");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("one-thread pool");
     let tracks = [measured()];
     let scenario = Scenario::default();
     let mut g = c.benchmark_group("fit_one_20s_flight_100_runs_one_core");
     g.sample_size(10);
-    for (name, configs) in [("mothpy_3d", vec![FitConfig::ALL[0]]), ("all_7_configs", FitConfig::ALL.to_vec())] {
-        let options = FitOptions { runs: 100, seed: 1, configs, ..FitOptions::default() };
+    for (name, configs) in [
+        ("mothpy_3d", vec![FitConfig::ALL[0]]),
+        ("all_7_configs", FitConfig::ALL.to_vec()),
+    ] {
+        let options = FitOptions {
+            runs: 100,
+            seed: 1,
+            configs,
+            ..FitOptions::default()
+        };
         g.bench_function(name, |b| {
-            b.iter(|| pool.install(|| fit_flights(black_box(&tracks), &scenario, &options, None).expect("fit")))
+            b.iter(|| {
+                pool.install(|| {
+                    fit_flights(black_box(&tracks), &scenario, &options, None).expect("fit")
+                })
+            })
         });
     }
     g.finish();

@@ -12,6 +12,9 @@
 //! The navigators never detect odor in the 1 s benches (threshold set out of reach) so all of
 //! them keep flying for the whole second; the cost is the plume, the batch query and the step.
 
+// `criterion_group!` defines an undocumented `pub fn`.
+#![allow(missing_docs)]
+
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use mothnav_harness::condition::Condition;
 use mothnav_harness::flight::Flight;
@@ -21,8 +24,10 @@ use mothnav_harness::scenario::Scenario;
 use std::hint::black_box;
 
 fn scenario(dt: f64) -> Scenario {
-    let mut s = Scenario::default();
-    s.dt = dt;
+    let mut s = Scenario {
+        dt,
+        ..Scenario::default()
+    };
     s.flight.flights_per_plume = 1;
     s
 }
@@ -55,8 +60,8 @@ fn bench(c: &mut Criterion) {
         b.iter(|| simulate(black_box(&whole), Condition::Undisturbed, 1, 1, None))
     });
 
-    for (name, dt) in [("dt_1_75", 1.0 / 75.0), ("dt_0_01", 0.01)] {
-        let ticks = (1.0 / dt as f64).round() as u64;
+    for (name, dt) in [("dt_1_75", 1.0 / 75.0), ("dt_0_01", 0.01_f64)] {
+        let ticks = (1.0 / dt).round() as u64;
         let base = setup(dt, 1);
         g.bench_function(format!("own_plume_1s/{name}"), |b| {
             b.iter_batched(

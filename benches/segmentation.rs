@@ -1,9 +1,11 @@
-//! Segmentation benches: the exact solver and the genetic algorithm on n = 1500, z = 20.
+//! Segmentation benches: the exact solver and the genetic algorithm on n = 1500, z = 20, and the
+//! HMM's Viterbi decoding on the same track.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mothnav_harness::rng::{Domain, stream};
 use mothnav_harness::segment::features::{Dispersion, stencil_velocity};
 use mothnav_harness::segment::genetic::{self, GaParams};
+use mothnav_harness::segment::hmm::{self, HmmParams};
 use mothnav_harness::segment::synthetic::SyntheticTrack;
 use mothnav_harness::segment::{Label, exact};
 use std::hint::black_box;
@@ -36,7 +38,7 @@ fn bench_exact(c: &mut Criterion) {
     let (pos, dt) = track();
     let d = Dispersion::new(&stencil_velocity(&pos, dt).expect("long enough"));
     let mut g = c.benchmark_group("segment_exact_n1500_z20");
-    for min_len in [1usize, 15, 38] {
+    for min_len in [1usize, 19, 38] {
         g.bench_function(format!("min_len_{min_len}"), |b| {
             b.iter(|| exact::solve(black_box(&d), min_len, 20))
         });
@@ -64,5 +66,14 @@ fn bench_ga(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_exact, bench_ga);
+fn bench_hmm(c: &mut Criterion) {
+    let (pos, dt) = track();
+    let v = stencil_velocity(&pos, dt).expect("long enough");
+    let params = HmmParams::default();
+    c.bench_function("segment_hmm_viterbi_n1500", |b| {
+        b.iter(|| hmm::viterbi(black_box(&v), dt, &params))
+    });
+}
+
+criterion_group!(benches, bench_exact, bench_ga, bench_hmm);
 criterion_main!(benches);

@@ -35,7 +35,7 @@ struct Args {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Minimum segment lengths to evaluate, s (comma-separated).
-    #[arg(long, value_delimiter = ',', default_value = "0.5")]
+    #[arg(long, value_delimiter = ',', default_value = "0.25")]
     min_segment: Vec<f64>,
     /// Solvers to evaluate (comma-separated: exact, ga).
     #[arg(long, value_delimiter = ',', default_value = "exact,ga", value_parser = str::parse::<Solver>)]
@@ -72,6 +72,29 @@ fn oracle(flights: &[FlightEval]) -> Score {
         total.add(&best);
     }
     total
+}
+
+/// How close the GA's objective comes to the exact optimum, over every flight and `k ≥ 2`.
+fn objective_gap(exact: &[FlightEval], ga: &[FlightEval]) -> String {
+    let (mut ratio, mut equal, mut count, mut above) = (0.0, 0usize, 0usize, 0usize);
+    for (e, g) in exact.iter().zip(ga) {
+        for (pe, pg) in e.candidates.table.iter().zip(&g.candidates.table).skip(1) {
+            if let (Some(pe), Some(pg)) = (pe, pg) {
+                if pe.score > 0.0 {
+                    ratio += pg.score / pe.score;
+                    count += 1;
+                    equal += usize::from((pe.score - pg.score).abs() <= 1e-9 * pe.score);
+                    above += usize::from(pg.score > pe.score * (1.0 + 1e-12));
+                }
+            }
+        }
+    }
+    let n = count.max(1) as f64;
+    format!(
+        "GA objective / exact optimum over {count} (flight, k ≥ 2) pairs: mean {:.4}, equal in {:.1} %, above in {above}",
+        ratio / n,
+        100.0 * equal as f64 / n
+    )
 }
 
 /// Agreement of labelling every sample `exploit`.
@@ -165,6 +188,7 @@ fn main() -> anyhow::Result<()> {
         println!("solver | condition | rule | accuracy % | CP precision % | CP recall % |");
         println!("---|---|---|---|---|---|");
         let mut timing = Vec::new();
+        let mut by_solver: Vec<(Solver, Vec<FlightEval>)> = Vec::new();
         for &solver in &args.solvers {
             let mut all: Vec<FlightEval> = Vec::new();
             for (ci, (condition, t)) in tracks.iter().enumerate() {
@@ -245,10 +269,17 @@ fn main() -> anyhow::Result<()> {
                     show(&best.into_iter().collect::<Vec<_>>())
                 );
             }
+            by_solver.push((solver, all));
         }
         println!();
         for t in timing {
             println!("* {t}");
+        }
+        if let (Some((_, exact)), Some((_, ga))) = (
+            by_solver.iter().find(|s| s.0 == Solver::Exact),
+            by_solver.iter().find(|s| s.0 == Solver::Ga),
+        ) {
+            println!("* {}", objective_gap(exact, ga));
         }
     }
     Ok(())

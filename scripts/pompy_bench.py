@@ -4,14 +4,16 @@
 Scenario (the issue-3 bar): a 3 m x 1 m tunnel (x in [-0.2, 2.8], y in [-0.5, 0.5]), source at
 the origin, mean wind 0.25 m/s along +x, dt = 0.01 s, Poisson puff release 20/s, puff initial
 radius 0.01 m, squared-radius growth 1e-4 m^2/s, centre-relative diffusivity 3e-4 m^2/s, a 13 x 5
-wind grid with the same eddy diffusivity (0.1 m^2/s) and boundary noise of 3 % of the mean.
+wind grid with the same eddy diffusivity (0.1 m^2/s) and boundary noise of 10 % of the mean.
 Each step: advance the wind, advance the plume, then every agent senses the concentration at its
 position (pompy's vectorised `calc_conc_list`, the fastest way pompy offers) and the wind at its
 position (`velocity_at_pos`), and moves upwind at 0.2 m/s. After a 15 s warm-up (not timed) the
 loop is timed over `--seconds` simulated seconds.
 
-Reports (a) agent-steps per second with 100 agents sharing the plume, and (b) wall time per
-simulated second with one agent alone.
+Reports (a) agent-steps per second with 100 agents sharing the plume, and (b) time per
+simulated second with one agent alone, each in CPU time of this thread (`time.thread_time`, so
+other processes on a busy machine do not count; mothnav's side measures the same way) and in
+wall time; best of `--repeats` runs.
 
 pompy 0.1.1 is broken under numpy >= 2 (`float()` of a 1x1 array in `WindModel.velocity_at_pos`);
 this script patches that method at run time (`.item()` instead of `float()`), so a plain
@@ -49,8 +51,8 @@ def make_plume(seed):
     region = models.Rectangle(-0.2, 2.8, -0.5, 0.5)
     # pompy's PDE has 0.5*k: k = 0.2 is mothnav's K = 0.1 m^2/s. Its boundary noise is a
     # second-order filter with stationary std gain*sqrt(bandwidth/(4*damping)): critically damped
-    # (damping 1) with bandwidth 0.5 rad/s and gain 2*sigma/sqrt(bandwidth) gives sigma = 3 % of U.
-    sigma = 0.03 * SPEED
+    # (damping 1) with bandwidth 0.5 rad/s and gain 2*sigma/sqrt(bandwidth) gives sigma = 10 % of U.
+    sigma = 0.1 * SPEED
     bandwidth = 0.5
     wind = models.WindModel(
         region, n_x=13, n_y=5, u_av=SPEED, v_av=0.0, k_x=0.2, k_y=0.2,
@@ -64,7 +66,8 @@ def make_plume(seed):
 
 
 def run(agents, seconds, seed):
-    """Wall seconds for `seconds` simulated seconds with `agents` agents, and the mean puff count."""
+    """(CPU, wall) seconds for `seconds` simulated seconds with `agents` agents, and the mean
+    puff count."""
     wind, plume = make_plume(seed)
     for _ in range(int(round(WARMUP_S / DT))):
         wind.update(DT)
@@ -74,7 +77,7 @@ def run(agents, seconds, seed):
     y = np.linspace(-0.2, 0.2, agents)
     steps = int(round(seconds / DT))
     puffs = 0
-    start = time.perf_counter()
+    cpu0, wall0 = time.thread_time(), time.perf_counter()
     for _ in range(steps):
         wind.update(DT)
         plume.update(DT)
@@ -83,24 +86,28 @@ def run(agents, seconds, seed):
         x = np.maximum(x - 0.2 * DT, 0.0)
         puffs += len(plume.puffs)
         assert np.all(np.isfinite(conc)) and np.all(np.isfinite(winds))
-    wall = time.perf_counter() - start
-    return wall, puffs / steps
+    return time.thread_time() - cpu0, time.perf_counter() - wall0, puffs / steps
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=10.0, help="simulated seconds timed")
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
-    wall_100, puffs_100 = run(100, args.seconds, args.seed)
-    wall_1, puffs_1 = run(1, args.seconds, args.seed)
     steps = int(round(args.seconds / DT))
-    print(json.dumps({
-        "pompy_agent_steps_per_s_100_agents": 100 * steps / wall_100,
-        "pompy_wall_s_per_simulated_s_1_agent": wall_1 / args.seconds,
-        "mean_puffs": (puffs_100 + puffs_1) / 2,
-        "simulated_s": args.seconds,
-    }, indent=2))
+    result = {"simulated_s": args.seconds}
+    for agents in (100, 1):
+        runs = [run(agents, args.seconds, args.seed) for _ in range(args.repeats)]
+        cpu, wall = min(r[0] for r in runs), min(r[1] for r in runs)
+        result[f"mean_puffs_{agents}"] = runs[0][2]
+        if agents == 100:
+            result["a_agent_steps_per_s_cpu"] = agents * steps / cpu
+            result["a_agent_steps_per_s_wall"] = agents * steps / wall
+        else:
+            result["b_ms_per_simulated_s_cpu"] = 1e3 * cpu / args.seconds
+            result["b_ms_per_simulated_s_wall"] = 1e3 * wall / args.seconds
+    print(json.dumps(result, indent=2))
 
 
 if __name__ == "__main__":

@@ -6,7 +6,10 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 fn mothnav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mothnav")).args(args).output().expect("run mothnav")
+    Command::new(env!("CARGO_BIN_EXE_mothnav"))
+        .args(args)
+        .output()
+        .expect("run mothnav")
 }
 
 fn stderr(o: &Output) -> String {
@@ -16,7 +19,11 @@ fn stderr(o: &Output) -> String {
 /// A short, fast scenario: 3 s flights, little warm-up.
 fn write_short_config(dir: &Path) -> String {
     let path = dir.join("short.toml");
-    std::fs::write(&path, "[puffs]\nwarmup = 5.0\n\n[flight]\ntime_limit = 3.0\n").unwrap();
+    std::fs::write(
+        &path,
+        "[puffs]\nwarmup = 5.0\n\n[flight]\ntime_limit = 3.0\n",
+    )
+    .unwrap();
     path.to_str().unwrap().to_string()
 }
 
@@ -26,7 +33,13 @@ fn measured_csv() -> String {
     for (f, cond) in [("a", "undisturbed"), ("b", "disturbed")] {
         for i in 0..100 {
             let t = i as f64 * 0.02;
-            let _ = writeln!(s, "{f},{t},{},{},{},{cond}", 2.0 - 0.3 * t, 0.05 * (3.0 * t).sin(), 0.01 * t);
+            let _ = writeln!(
+                s,
+                "{f},{t},{},{},{},{cond}",
+                2.0 - 0.3 * t,
+                0.05 * (3.0 * t).sin(),
+                0.01 * t
+            );
         }
     }
     s
@@ -62,8 +75,14 @@ fn fit_writes_every_table_with_the_documented_headers() {
         assert!(mae >= 0.0 && mae.is_finite() && r2 <= 1.0, "{r:?}");
     }
     for (file, header) in [
-        ("table1.csv", "config,title,flights,mae_mean,mae_std,r2_mean,r2_std"),
-        ("table2.csv", "config,title,flights,mae_mean,mae_std,r2_mean,r2_std"),
+        (
+            "table1.csv",
+            "config,title,flights,mae_mean,mae_std,r2_mean,r2_std",
+        ),
+        (
+            "table2.csv",
+            "config,title,flights,mae_mean,mae_std,r2_mean,r2_std",
+        ),
         ("pca.csv", "of,axis,share"),
     ] {
         let text = std::fs::read_to_string(out.join(file)).unwrap();
@@ -72,11 +91,27 @@ fn fit_writes_every_table_with_the_documented_headers() {
     let ad = std::fs::read_to_string(out.join("anderson_darling.csv")).unwrap();
     assert!(ad.starts_with("samples,metric,statistic,crit_25,"), "{ad}");
     for md in ["table1.md", "table2.md", "anderson_darling.md", "pca.md"] {
-        assert!(std::fs::read_to_string(out.join(md)).unwrap().starts_with("# "), "{md}");
+        assert!(
+            std::fs::read_to_string(out.join(md))
+                .unwrap()
+                .starts_with("# "),
+            "{md}"
+        );
     }
     // The same seed gives the same fit.
     let again = dir.path().join("again");
-    let o = mothnav(&["fit", measured.to_str().unwrap(), "--runs", "3", "--seed", "4", "--config", &config, "--out", again.to_str().unwrap()]);
+    let o = mothnav(&[
+        "fit",
+        measured.to_str().unwrap(),
+        "--runs",
+        "3",
+        "--seed",
+        "4",
+        "--config",
+        &config,
+        "--out",
+        again.to_str().unwrap(),
+    ]);
     assert!(o.status.success());
     assert_eq!(std::fs::read_to_string(again.join("fit.csv")).unwrap(), fit);
 }
@@ -88,7 +123,14 @@ fn assert_refused(csv: &str, extra: &[&str], expected: &[&str]) {
     let measured = dir.path().join("m.csv");
     std::fs::write(&measured, csv).unwrap();
     let out = dir.path().join("out");
-    let mut args = vec!["fit", measured.to_str().unwrap(), "--runs", "2", "--out", out.to_str().unwrap()];
+    let mut args = vec![
+        "fit",
+        measured.to_str().unwrap(),
+        "--runs",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ];
     args.extend_from_slice(extra);
     let o = mothnav(&args);
     assert!(!o.status.success(), "should fail: {extra:?}");
@@ -106,23 +148,45 @@ fn bad_measured_files_are_refused_with_line_and_column() {
     let bad: String = good
         .lines()
         .enumerate()
-        .map(|(i, l)| if i == 2 { "a,0.02,abc,0,0,undisturbed\n".to_string() } else { format!("{l}\n") })
+        .map(|(i, l)| {
+            if i == 2 {
+                "a,0.02,abc,0,0,undisturbed\n".to_string()
+            } else {
+                format!("{l}\n")
+            }
+        })
         .collect();
     assert_refused(&bad, &[], &["m.csv:3", "column `x`"]);
-    assert_refused(&good.replace("disturbed\n", "windy\n"), &[], &["m.csv:", "condition", "windy"]);
+    assert_refused(
+        &good.replace("disturbed\n", "windy\n"),
+        &[],
+        &["m.csv:", "condition", "windy"],
+    );
     assert_refused("flight,t,x,y\na,0,1,2\n", &[], &["m.csv", "`z`"]);
     // A release point outside the tunnel (x = 5 m) is named with its flight.
-    assert_refused(&good.replacen("a,0,2,", "a,0,5,", 1), &[], &["flight `a`", "outside the tunnel"]);
+    assert_refused(
+        &good.replacen("a,0,2,", "a,0,5,", 1),
+        &[],
+        &["flight `a`", "outside the tunnel"],
+    );
     assert_refused(&good, &["--runs", "0"], &["--runs"]);
-    assert_refused(&good, &["--band", "-1"], &["--band"]);
+    assert_refused(&good, &["--band=-1"], &["--band"]);
 }
 
 #[test]
 fn a_bad_transform_is_refused_with_its_file_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     let t = dir.path().join("frame.toml");
-    std::fs::write(&t, "matrix = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\noffset = [0, 0]\n").unwrap();
-    assert_refused(&measured_csv(), &["--transform", t.to_str().unwrap()], &["frame.toml:2:10", "offset"]);
+    std::fs::write(
+        &t,
+        "matrix = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\noffset = [0, 0]\n",
+    )
+    .unwrap();
+    assert_refused(
+        &measured_csv(),
+        &["--transform", t.to_str().unwrap()],
+        &["frame.toml:2:10", "offset"],
+    );
 }
 
 #[test]
@@ -131,7 +195,11 @@ fn a_transform_moves_tracks_into_the_tunnel_frame() {
     let dir = tempfile::tempdir().unwrap();
     let config = write_short_config(dir.path());
     let t = dir.path().join("frame.toml");
-    std::fs::write(&t, "matrix = [[-1, 0, 0], [0, 1, 0], [0, 0, 1]]\noffset = [2.5, 0, 0]\n").unwrap();
+    std::fs::write(
+        &t,
+        "matrix = [[-1, 0, 0], [0, 1, 0], [0, 0, 1]]\noffset = [2.5, 0, 0]\n",
+    )
+    .unwrap();
     let csv: String = measured_csv()
         .lines()
         .enumerate()
@@ -148,17 +216,82 @@ fn a_transform_moves_tracks_into_the_tunnel_frame() {
     std::fs::write(&measured, csv).unwrap();
     let (with, without) = (dir.path().join("with"), dir.path().join("without"));
     let run = |extra: &[&str], out: &Path| {
-        let mut args = vec!["fit", measured.to_str().unwrap(), "--runs", "2", "--config", &config, "--out", out.to_str().unwrap()];
+        let mut args = vec![
+            "fit",
+            measured.to_str().unwrap(),
+            "--runs",
+            "2",
+            "--config",
+            &config,
+            "--out",
+            out.to_str().unwrap(),
+        ];
         args.extend_from_slice(extra);
         mothnav(&args)
     };
-    assert!(run(&["--transform", t.to_str().unwrap()], &with).status.success());
+    assert!(
+        run(&["--transform", t.to_str().unwrap()], &with)
+            .status
+            .success()
+    );
     // Untransformed, the flights start at x = 0.5 m and fly downwind: a much worse fit.
     assert!(run(&[], &without).status.success());
     let r2 = |dir: &Path| -> f64 {
         let text = std::fs::read_to_string(dir.join("fit.csv")).unwrap();
-        let row = text.lines().nth(1).unwrap().split(',').nth(3).unwrap().to_string();
+        let row = text
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .nth(3)
+            .unwrap()
+            .to_string();
         row.parse().unwrap()
     };
-    assert!(r2(&with) > r2(&without), "{} vs {}", r2(&with), r2(&without));
+    assert!(
+        r2(&with) > r2(&without),
+        "{} vs {}",
+        r2(&with),
+        r2(&without)
+    );
+}
+
+/// Issue 5, item 6: on "measured" flights from a configuration the fit does not know
+/// (tests/data/heldout_truth.toml: benelli, twice the turbulence, its own acceleration bound and
+/// biased noisy sensor; made by scripts/make_heldout_tracks.sh), fitted with the modeller's full
+/// model (tests/data/fit_model.toml), the configuration closest to the truth — MothPy-3D with
+/// both bounded acceleration and noisy input — has the best mean MAE and mean R² of Table 1.
+#[test]
+fn the_fit_ranks_the_configuration_closest_to_the_truth_best() {
+    use mothnav_harness::fit::configs::FitConfig;
+    use mothnav_harness::fit::report::Report;
+    use mothnav_harness::fit::{FitOptions, fit_flights};
+    use mothnav_harness::scenario::Scenario;
+    use mothnav_harness::tracks::read_tracks_csv;
+
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let measured = read_tracks_csv(&data.join("heldout_tracks.csv")).unwrap();
+    assert_eq!(measured.len(), 10);
+    let base = Scenario::load(&data.join("fit_model.toml")).unwrap();
+    let options = FitOptions {
+        runs: 100,
+        seed: 1,
+        configs: FitConfig::TABLE1.to_vec(),
+        ..FitOptions::default()
+    };
+    let fits = fit_flights(&measured, &base, &options, None).unwrap();
+    let report = Report::new(&fits, &measured, base.dt);
+    let best_r2 = report
+        .table1
+        .iter()
+        .max_by(|a, b| a.r2.mean.total_cmp(&b.r2.mean))
+        .unwrap();
+    let best_mae = report
+        .table1
+        .iter()
+        .min_by(|a, b| a.mae.mean.total_cmp(&b.mae.mean))
+        .unwrap();
+    let table = report.table1_markdown();
+    assert_eq!(best_r2.config, FitConfig::TABLE1[3], "{table}");
+    assert_eq!(best_mae.config, FitConfig::TABLE1[3], "{table}");
 }

@@ -22,6 +22,9 @@ use crate::tracks::Track;
 use mothnav_navigator::{Follower, Navigator, NavigatorConfig, Phase, Preset, Sense, Vec3};
 use serde::{Deserialize, Serialize};
 
+/// Track rows reserved up front per flight (about 13 s at 75 Hz).
+const TYPICAL_TICKS: usize = 1024;
+
 /// Flight settings (`[flight]` in a scenario file).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -208,7 +211,8 @@ impl Flight {
             }
         })?;
         let sensor = Sensor::new(&scenario.sensor, stream(seed, Domain::Sensor, index as u64));
-        let capacity = ((cfg.time_limit / dt) as usize).min(1 << 16) + 1;
+        // Room for a typical flight; longer ones grow the columns as they go.
+        let capacity = ((cfg.time_limit / dt) as usize + 1).min(TYPICAL_TICKS);
         Ok(Self {
             index,
             condition,

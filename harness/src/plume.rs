@@ -225,6 +225,27 @@ mod tests {
     }
 
     #[test]
+    fn the_default_plume_is_10_to_30_cm_wide_at_the_release_point() {
+        // Full width at half maximum (2.355 σ) of the crosswind puff positions within 0.1 m of
+        // x = 2 m, over 4 s: the wind-tunnel plumes of the paper are a few decimetres wide there.
+        let mut p = Plume::new(&Scenario::default(), Condition::Undisturbed, 8, 0);
+        let mut ys = Vec::new();
+        for _ in 0..300 {
+            p.step();
+            let puffs = p.puffs();
+            ys.extend(
+                (0..puffs.len())
+                    .map(|i| puffs.position(i))
+                    .filter(|q| (q[0] - 2.0).abs() < 0.1)
+                    .map(|q| q[1]),
+            );
+        }
+        let mean = ys.iter().sum::<f64>() / ys.len() as f64;
+        let sd = (ys.iter().map(|y| (y - mean).powi(2)).sum::<f64>() / ys.len() as f64).sqrt();
+        assert!((0.1..0.3).contains(&(2.355 * sd)), "FWHM {}", 2.355 * sd);
+    }
+
+    #[test]
     fn the_slice_is_row_major_with_y_outer_at_cell_centres() {
         let p = Plume::new(&short_warmup(), Condition::Undisturbed, 5, 0);
         let (nx, ny) = (12, 5);

@@ -8,6 +8,7 @@ use crate::eer::{EerAnalysis, TestResult, format_p};
 use crate::fit::configs::Model;
 use crate::fit::metrics::Axes;
 use crate::fit::report::Report;
+use crate::segment::accuracy::Score;
 use crate::study::{ConditionSegmentation, StudyResults};
 use std::fmt::Write;
 
@@ -216,18 +217,26 @@ pub fn eer_markdown(a: &EerAnalysis) -> String {
 /// The paper's segmentation accuracy, %.
 pub const PAPER_ACCURACY_PCT: f64 = 84.46;
 
-/// Claim (c): the segmentation labels 84.46 % of the samples right. Supported when our pooled
-/// accuracy is at least 5 percentage points short of it or better; partly from 70 %.
+/// Claim (c): the paper's segmentation (its elbow rule for `k`; our exact solver in place of
+/// its GA) labels 84.46 % of the samples right. Supported when our pooled accuracy is at most 5
+/// percentage points short of it or better; partly from 70 %. The default rule's accuracy is
+/// reported beside it.
 pub fn claim_segmentation_accuracy(segmentation: &[ConditionSegmentation], rule: &str) -> Claim {
-    let mut total = crate::segment::accuracy::Score::default();
-    let mut parts = Vec::new();
-    for s in segmentation {
-        total.add(&s.score);
-        if let Some(a) = s.score.accuracy() {
-            parts.push(format!("{} {:.2} %", s.condition, 100.0 * a));
-        }
-    }
-    let (verdict, evidence) = match total.accuracy() {
+    let total = |get: fn(&ConditionSegmentation) -> &Score| {
+        let mut t = Score::default();
+        segmentation.iter().for_each(|s| t.add(get(s)));
+        t
+    };
+    let (paper, default) = (total(|s| &s.paper_score), total(|s| &s.score));
+    let per_condition: Vec<String> = segmentation
+        .iter()
+        .filter_map(|s| {
+            s.paper_score
+                .accuracy()
+                .map(|a| format!("{} {:.2} %", s.condition, 100.0 * a))
+        })
+        .collect();
+    let (verdict, evidence) = match paper.accuracy() {
         Some(a) => {
             let pct = 100.0 * a;
             let verdict = if pct >= PAPER_ACCURACY_PCT - 5.0 {
@@ -237,12 +246,15 @@ pub fn claim_segmentation_accuracy(segmentation: &[ConditionSegmentation], rule:
             } else {
                 Verdict::NotSupported
             };
+            let default_pct = default
+                .accuracy()
+                .map_or("–".into(), |a| format!("{:.2} %", 100.0 * a));
             (
                 verdict,
                 format!(
-                    "Pooled per-sample accuracy {pct:.2} % over {} non-wait samples ({}), exact solver with the `{rule}` rule, against the paper's {PAPER_ACCURACY_PCT} %. Rule: ≥ {:.2} % supported, ≥ 70 % partly.",
-                    total.samples,
-                    parts.join(", "),
+                    "Paper's procedure (elbow rule, exact solver): pooled per-sample accuracy {pct:.2} % over {} non-wait samples ({}), against the paper's {PAPER_ACCURACY_PCT} %; our default rule `{rule}`: {default_pct}. Rule: ≥ {:.2} % supported, ≥ 70 % partly.",
+                    paper.samples,
+                    per_condition.join(", "),
                     PAPER_ACCURACY_PCT - 5.0
                 ),
             )
@@ -402,6 +414,7 @@ pub fn study_markdown(r: &StudyResults) -> String {
             o.mean_duration_s
         );
     }
+    s.push('\n');
     figure_link(
         &mut s,
         "flight_undisturbed",
@@ -425,22 +438,35 @@ pub fn study_markdown(r: &StudyResults) -> String {
 
     let _ = writeln!(
         s,
-        "## Segmentation\n\nExact dynamic program, model selection `{}`; accuracy against the simulator's phases (wait samples excluded), change points matched within the default tolerance.\n\n| condition | samples | accuracy | change-point precision | recall | mean segments |\n|---|---|---|---|---|---|",
+        "## Segmentation\n\nExact solver; `{}` is the default model-selection rule (its labels feed the EER below), `elbow` the paper's. Accuracy against the simulator's phases (wait samples excluded), change points matched within the default tolerance.\n\n| condition | rule | samples | accuracy | change-point precision | recall |\n|---|---|---|---|---|---|",
         r.rule
     );
     for c in &r.segmentation {
         let pct = |v: Option<f64>| v.map_or("–".into(), |v| format!("{:.2} %", 100.0 * v));
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | {} | {:.1} |",
-            c.condition,
-            c.score.samples,
-            pct(c.score.accuracy()),
-            pct(c.score.precision()),
-            pct(c.score.recall()),
-            c.mean_k
-        );
+        for (rule, score) in [
+            (r.rule.to_string(), &c.score),
+            ("elbow".to_string(), &c.paper_score),
+        ] {
+            let _ = writeln!(
+                s,
+                "| {} | {rule} | {} | {} | {} | {} |",
+                c.condition,
+                score.samples,
+                pct(score.accuracy()),
+                pct(score.precision()),
+                pct(score.recall()),
+            );
+        }
     }
+    let _ = writeln!(
+        s,
+        "\nMean segments per flight with the default rule: {}.\n",
+        r.segmentation
+            .iter()
+            .map(|c| format!("{} {:.1}", c.condition, c.mean_k))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
 
     let _ = writeln!(
         s,

@@ -211,17 +211,15 @@ mod tests {
     }
 
     #[test]
-    fn a_flight_does_not_depend_on_its_plume_companions_streams() {
-        // Flight 2's navigator and sensor streams are the same whether it shares a plume with
-        // flight 3 or not; with its own plume (realisation 2) vs. a shared one (realisation 1)
-        // only the plume differs. With the same plume realisation the flight is identical.
+    fn a_flight_does_not_depend_on_its_plume_companions() {
+        // Flight 0 flies in plume realisation 0 alone (one flight per plume) or with flights 1
+        // and 2 (three per plume): its own streams and its plume are the same, so its track is.
         let mut a = short_scenario();
         a.flight.flights_per_plume = 1;
         let own = simulate(&a, Condition::Undisturbed, 3, 7, None).unwrap();
         let mut b = short_scenario();
         b.flight.flights_per_plume = 3;
         let shared = simulate(&b, Condition::Undisturbed, 3, 7, None).unwrap();
-        // Flight 0 flies in realisation 0 in both runs.
         assert_eq!(own[0].track, shared[0].track);
     }
 

@@ -381,7 +381,7 @@ mod tests {
 
     #[test]
     fn an_unstable_wind_scheme_is_refused_naming_the_limit() {
-        // Cell Péclet: U·dx/K = (0.25 + 3·0.0075)·0.25/0.01 ≈ 6.8 > 2.
+        // Cell Péclet: |u|·dx/K = (0.25 + 3·0.025)·0.25/0.01 ≈ 8.1 > 2.
         let e = Scenario::from_toml_str("[wind]\ndiffusivity = 0.01\n", "u.toml")
             .unwrap_err()
             .to_string();

@@ -3,8 +3,9 @@
 //!
 //! Stages (each with a progress bar from the caller's factory):
 //! 1. **Simulate** `flights` flights per condition from the scenario (streams from `seed`).
-//! 2. **Segment** every flight with the exact solver and the default model-selection rule, and
-//!    score the labels against the simulator's ground-truth phases.
+//! 2. **Segment** every flight with the exact solver and the default model-selection rule (its
+//!    labels feed the EER), and again with the paper's elbow rule; score both against the
+//!    simulator's ground-truth phases.
 //! 3. **EER** from the segmentation labels (the paper's method) and, as a check, from the ground
 //!    truth phases.
 //! 4. **Ablation**: the fit's configurations (Table 1, Table 2) against "measured" flights —
@@ -113,8 +114,11 @@ pub fn held_out_scenario(base: &Scenario) -> Scenario {
 pub struct ConditionSegmentation {
     /// Flow condition.
     pub condition: Condition,
-    /// Pooled agreement with the ground truth.
+    /// Pooled agreement with the ground truth, default rule.
     pub score: Score,
+    /// Pooled agreement with the paper's model selection (the elbow; exact solver in place of
+    /// the GA, whose objective can never exceed the DP's).
+    pub paper_score: Score,
     /// Mean number of segments per flight.
     pub mean_k: f64,
 }
@@ -224,12 +228,17 @@ pub fn run(cfg: &StudyConfig, bar: BarFactory<'_>) -> Result<StudyResults, Study
             })
             .collect();
 
-        let b = bar(&format!("segment {condition}"), 1);
+        let b = bar(
+            &format!("segment {condition} (default rule, then the paper's elbow)"),
+            2,
+        );
         let labels = segment_tracks(&tracks, &cfg.segment, Solver::Exact, rule, cfg.seed)
             .map_err(StudyError::Segment)?;
         b.inc(1);
+        let paper = segment_tracks(&tracks, &cfg.segment, Solver::Exact, Rule::Elbow, cfg.seed)
+            .map_err(StudyError::Segment)?;
         b.finish_and_clear();
-        segmentation.push(segmentation_score(condition, &labels));
+        segmentation.push(segmentation_score(condition, &labels, &paper));
         if let (Some(t), Some(l)) = (tracks.first(), labels.first()) {
             examples.extend(example_figures(t, l, condition, &cfg.scenario));
         }
@@ -336,11 +345,28 @@ pub fn stage_outputs(r: &StudyResults, stage: &mut Staged) -> std::io::Result<()
         eer::write_flights_csv(w, &r.eer.flights)
     })?;
     stage.write_with("segmentation.csv", |w| {
-        writeln!(w, "condition,flights,samples,accuracy,change_point_precision,change_point_recall,mean_segments")?;
+        writeln!(
+            w,
+            "condition,rule,flights,samples,accuracy,change_point_precision,change_point_recall"
+        )?;
+        let f = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.4}"));
         for s in &r.segmentation {
-            let f = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.4}"));
-            let n = r.outcomes.iter().find(|o| o.condition == s.condition).map_or(0, |o| o.flights);
-            writeln!(w, "{},{n},{},{},{},{},{:.2}", s.condition, s.score.samples, f(s.score.accuracy()), f(s.score.precision()), f(s.score.recall()), s.mean_k)?;
+            let n = r
+                .outcomes
+                .iter()
+                .find(|o| o.condition == s.condition)
+                .map_or(0, |o| o.flights);
+            for (rule, sc) in [
+                (r.rule.to_string(), &s.score),
+                ("elbow".to_string(), &s.paper_score),
+            ] {
+                let (acc, prec, rec) = (f(sc.accuracy()), f(sc.precision()), f(sc.recall()));
+                writeln!(
+                    w,
+                    "{},{rule},{n},{},{acc},{prec},{rec}",
+                    s.condition, sc.samples
+                )?;
+            }
         }
         Ok(())
     })?;
@@ -377,18 +403,25 @@ fn outcome_counts(condition: Condition, records: &[FlightRecord]) -> ConditionFl
     }
 }
 
-fn segmentation_score(condition: Condition, labels: &[FlightLabels]) -> ConditionSegmentation {
+fn pooled(labels: &[FlightLabels]) -> Score {
     let mut score = Score::default();
-    for l in labels {
-        if let Some(s) = &l.score {
-            score.add(s);
-        }
+    for s in labels.iter().filter_map(|l| l.score.as_ref()) {
+        score.add(s);
     }
+    score
+}
+
+fn segmentation_score(
+    condition: Condition,
+    labels: &[FlightLabels],
+    paper: &[FlightLabels],
+) -> ConditionSegmentation {
     let mean_k =
         labels.iter().map(|l| l.segmentation.k as f64).sum::<f64>() / labels.len().max(1) as f64;
     ConditionSegmentation {
         condition,
-        score,
+        score: pooled(labels),
+        paper_score: pooled(paper),
         mean_k,
     }
 }
@@ -454,7 +487,7 @@ fn example_figures(
     let segmented = PhaseTrack {
         name: format!("flight_{condition}"),
         title: format!(
-            "Flight {} ({condition}), coloured by the segmentation's labels ({} segments)",
+            "Flight {} ({condition}), coloured by the segmentation's labels (k = {})",
             track.flight, labels.segmentation.k
         ),
         pos: track.pos.clone(),

@@ -37,7 +37,9 @@ pub struct WindConfig {
     /// Mean wind speed along +x, m/s.
     pub speed: f64,
     /// Standard deviation of each boundary velocity component over the mean speed (the meander
-    /// amplitude), dimensionless.
+    /// amplitude), dimensionless. The interior, smoothed by the diffusion, fluctuates less: at
+    /// the default 0.1 the turbulence intensity along the plume's axis is ≈ 2–4 % (u) and
+    /// ≈ 2–3 % (v), largest near the upstream end.
     pub turbulence_intensity: f64,
     /// Correlation time of the boundary noise, s.
     pub correlation_time: f64,
@@ -51,7 +53,7 @@ impl Default for WindConfig {
     fn default() -> Self {
         Self {
             speed: 0.25,
-            turbulence_intensity: 0.03,
+            turbulence_intensity: 0.1,
             correlation_time: 2.0,
             grid: [13, 5, 5],
             diffusivity: 0.1,
@@ -223,20 +225,28 @@ impl WindField {
             t[a] = f - i as f64;
             base += (i + 1) * stride[a];
         }
-        let f = &self.field;
         let (sx, sy, sz) = (stride[0], stride[1], stride[2]);
-        let lerp = |a: [f64; 3], b: [f64; 3], t: f64| {
-            [
-                a[0] + (b[0] - a[0]) * t,
-                a[1] + (b[1] - a[1]) * t,
-                a[2] + (b[2] - a[2]) * t,
-            ]
-        };
-        let x00 = lerp(f[base], f[base + sx], t[0]);
-        let x10 = lerp(f[base + sy], f[base + sy + sx], t[0]);
-        let x01 = lerp(f[base + sz], f[base + sz + sx], t[0]);
-        let x11 = lerp(f[base + sz + sy], f[base + sz + sy + sx], t[0]);
-        lerp(lerp(x00, x10, t[1]), lerp(x01, x11, t[1]), t[2])
+        let corners = [0, sx, sy, sy + sx, sz, sz + sx, sz + sy, sz + sy + sx];
+        let ([tx, ty, tz], [ux, uy, uz]) = (t, t.map(|t| 1.0 - t));
+        let (yz00, yz10, yz01, yz11) = (uy * uz, ty * uz, uy * tz, ty * tz);
+        let weights = [
+            ux * yz00,
+            tx * yz00,
+            ux * yz10,
+            tx * yz10,
+            ux * yz01,
+            tx * yz01,
+            ux * yz11,
+            tx * yz11,
+        ];
+        let mut v = [0.0; 3];
+        for (offset, w) in corners.iter().zip(weights) {
+            let node = self.field[base + offset];
+            v[0] += w * node[0];
+            v[1] += w * node[1];
+            v[2] += w * node[2];
+        }
+        v
     }
 
     /// Sets every face node read by the interior stencil to the mean plus interpolated noise.
@@ -440,10 +450,10 @@ mod tests {
 
     #[test]
     fn boundary_noise_has_the_configured_std_and_correlation_time_for_any_dt() {
-        // σ = 0.03 · 0.25 m/s, τ = 2 s: autocorrelation at lag τ is e^{−1}. 2000 s of samples
+        // σ = 0.1 · 0.25 m/s, τ = 2 s: autocorrelation at lag τ is e^{−1}. 2000 s of samples
         // hold ~1000 correlation times, so the std is within a few % and the autocorrelation
         // within ~0.05.
-        let sigma = 0.0075;
+        let sigma = 0.025;
         for dt in [0.01, 0.05] {
             let steps = (2000.0 / dt) as usize;
             let (std, rho) = corner_noise_stats(dt, steps, (2.0 / dt) as usize);

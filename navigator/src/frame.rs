@@ -24,11 +24,16 @@ impl<S: Scalar> WindFrame<S> {
         }
     }
 
-    /// Takes a new wind reading; zero, tiny, non-finite or overflowing (`|w|²` infinite) readings
-    /// leave the frame unchanged.
+    /// Takes a new wind reading; zero, tiny, non-finite or overflowing readings leave the frame
+    /// unchanged. Overflow: `|w|²` infinite in `f32`, or saturated at the type's maximum in
+    /// fixed point (winds above ~181 m/s in Q16.16), which would give a direction longer
+    /// than 1; both fail `|w|² < MAX`.
     #[inline]
     pub fn update(&mut self, wind: Vec3<S>) {
-        if let Some(u) = (-wind).normalized() {
+        let against = -wind;
+        if against.norm_sq() < S::from_f32(f32::MAX)
+            && let Some(u) = against.normalized()
+        {
             self.upwind = repair(u);
         }
     }

@@ -15,12 +15,13 @@ pub(crate) fn toward_unit<S: Scalar>(v: Vec3<S>) -> Vec3<S> {
     v.scale(k.max(S::ZERO))
 }
 
-/// `v` itself when `|v|² ≤ 1 + 1e-6`, else [`toward_unit`]`(v)`: `|result| ≤ 1 + 5e-7` for
-/// every input, at the cost of a dot product when `v` is already short enough (always, with
-/// `libm`, whose unit vectors are exact to a few ulps, so their bits are left untouched).
+/// At most unit length for every input: [`toward_unit`]`(v)` when `|v|² > 1 + 1e-6` or the
+/// `sqrt` backend is approximate (then it also repairs short vectors), else `v` itself (always,
+/// with `libm`, whose unit vectors are exact to a few ulps: their bits are left untouched).
+/// `|result| ≤ 1 + 5e-7`.
 #[inline]
 pub(crate) fn at_most_unit<S: Scalar>(v: Vec3<S>) -> Vec3<S> {
-    if v.norm_sq() > S::from_f32(1.0 + 1e-6) {
+    if APPROXIMATE_SQRT || v.norm_sq() > S::from_f32(1.0 + 1e-6) {
         toward_unit(v)
     } else {
         v

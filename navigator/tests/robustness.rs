@@ -181,3 +181,55 @@ fn every_preset_survives_a_long_pathological_run() {
         }
     }
 }
+
+/// The same guarantees in fixed point, where |wind|² saturates for winds above ~181 m/s.
+#[cfg(feature = "fixed")]
+mod fixed_point {
+    use super::{config, sense};
+    use mothnav_navigator::{Fix, Navigator, Phase, Scalar, Sense, Vec3};
+    use proptest::prelude::*;
+    use rand_core::SeedableRng;
+    use rand_xoshiro::Xoshiro256PlusPlus;
+
+    fn to_fix(s: Sense<f32>) -> Sense<Fix> {
+        let w = s.wind;
+        Sense {
+            odor: s.odor,
+            wind: Vec3::new(Fix::from_f32(w.x), Fix::from_f32(w.y), Fix::from_f32(w.z)),
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        #[test]
+        fn fixed_point_commands_stay_within_the_speed_limit(
+            cfg in config(),
+            seed in any::<u64>(),
+            senses in proptest::collection::vec(sense(), 1..200),
+            huge in any::<bool>(),
+        ) {
+            let dt = 1.0 / 75.0;
+            prop_assume!(cfg.validate(dt).is_ok());
+            let mut n = match Navigator::<Fix, _>::new(&cfg, dt, Xoshiro256PlusPlus::seed_from_u64(seed)) {
+                Ok(n) => n,
+                Err(e) => return Err(TestCaseError::fail(e.to_string())),
+            };
+            let mut detected = false;
+            for (i, s) in senses.iter().cycle().take(3000).enumerate() {
+                let mut s = *s;
+                if huge && i % 3 == 0 {
+                    s.wind = Vec3::new(2e4, -3e4, 1e4); // saturates |w|² in Q16.16
+                }
+                detected |= s.odor;
+                let c = n.step(to_fix(s));
+                let v = c.velocity.to_f32();
+                let speed = super::norm(v);
+                // Q16.16 rounding: |dir|² is exact to a few units of 1.5e-5.
+                let limit = f64::from(cfg.speed) * (1.0 + 1e-4) + 5e-5;
+                prop_assert!(speed <= limit, "|v| = {} > {}", speed, cfg.speed);
+                prop_assert_eq!(c.phase == Phase::Wait, !detected);
+            }
+        }
+    }
+}

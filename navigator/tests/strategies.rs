@@ -436,3 +436,25 @@ fn same_seed_same_commands() {
         assert_eq!(drive(7), drive(7), "{preset}");
     }
 }
+
+#[cfg(feature = "fixed")]
+#[test]
+fn fixed_point_keeps_the_last_direction_when_the_wind_saturates() {
+    use mothnav_navigator::{Fix, Navigator, Scalar};
+    use rand_core::SeedableRng;
+    let fix =
+        |x: f32, y: f32, z: f32| Vec3::new(Fix::from_f32(x), Fix::from_f32(y), Fix::from_f32(z));
+    let rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(20);
+    let mut n = Navigator::<Fix, _>::new(&base(), DT, rng).unwrap();
+    n.step(Sense {
+        odor: true,
+        wind: fix(0.0, 0.25, 0.0),
+    });
+    // |w|² = 1.4e9 saturates Q16.16 (max 32768): the reading must be ignored, not followed.
+    let c = n.step(Sense {
+        odor: true,
+        wind: fix(2e4, -3e4, 1e4),
+    });
+    let v = c.velocity.to_f32();
+    assert!((v.x.abs() + (v.y + 0.5).abs() + v.z.abs()) < 1e-3, "{v:?}");
+}

@@ -49,11 +49,17 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
         bail!("--band must be a finite fraction ≥ 0, got {}", args.band);
     }
     if !(args.max_gap.is_finite() && args.max_gap > 0.0) {
-        bail!("--max-gap must be a positive number of seconds, got {}", args.max_gap);
+        bail!(
+            "--max-gap must be a positive number of seconds, got {}",
+            args.max_gap
+        );
     }
     let scenario = load_scenario(args.config.as_deref())?;
     let transform = args.transform.as_deref().map(Affine::load).transpose()?;
-    let read = ReadOptions { max_gap_s: Some(args.max_gap), ..ReadOptions::default() };
+    let read = ReadOptions {
+        max_gap_s: Some(args.max_gap),
+        ..ReadOptions::default()
+    };
     let mut measured = read_tracks_csv_with(&args.measured, read)?;
     if measured.is_empty() {
         bail!("{}: no flights", args.measured.display());
@@ -61,7 +67,12 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
     if let Some(t) = &transform {
         measured.iter_mut().for_each(|track| t.apply_track(track));
     }
-    let options = FitOptions { runs: args.runs, seed: args.seed, band_fraction: args.band, ..FitOptions::default() };
+    let options = FitOptions {
+        runs: args.runs,
+        seed: args.seed,
+        band_fraction: args.band,
+        ..FitOptions::default()
+    };
     let bar = progress_bar(measured.len() as u64, "measured flights");
     let fits = fit_flights(&measured, &scenario, &options, Some(&bar))?;
     bar.finish_and_clear();
@@ -73,11 +84,18 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
     stage.write_with("table1.csv", |w| Report::write_table_csv(w, &report.table1))?;
     stage.write_bytes("table2.md", report.table2_markdown().as_bytes())?;
     stage.write_with("table2.csv", |w| Report::write_table_csv(w, &report.table2))?;
-    stage.write_bytes("anderson_darling.md", report.anderson_darling_markdown().as_bytes())?;
-    stage.write_with("anderson_darling.csv", |w| report.write_anderson_darling_csv(w))?;
+    stage.write_bytes(
+        "anderson_darling.md",
+        report.anderson_darling_markdown().as_bytes(),
+    )?;
+    stage.write_with("anderson_darling.csv", |w| {
+        report.write_anderson_darling_csv(w)
+    })?;
     stage.write_bytes("pca.md", report.pca_markdown().as_bytes())?;
     stage.write_with("pca.csv", |w| report.write_pca_csv(w))?;
-    stage.commit().with_context(|| format!("cannot write into {}", args.out.display()))?;
+    stage
+        .commit()
+        .with_context(|| format!("cannot write into {}", args.out.display()))?;
     print!("{}\n{}", report.table1_markdown(), report.table2_markdown());
     Ok(())
 }

@@ -45,13 +45,21 @@ impl Figure for EerHistogram {
         let root = root.titled(&self.title, text(26))?;
         let panels = root.split_evenly((1, self.samples.len().max(1)));
         let width = 1.0 / BINS as f64;
+        // Room for the tallest bar and the tallest KDE peak of any panel (shared y axis).
+        let kde_peak = |v: &[f64]| {
+            Kde::silverman(v).map_or(0.0, |k| {
+                (0..=200)
+                    .map(|i| k.density(i as f64 / 200.0))
+                    .fold(0.0, f64::max)
+                    * v.len() as f64
+                    * width
+            })
+        };
         let y_max = self
             .samples
             .iter()
-            .flat_map(|(_, v)| counts(v))
-            .max()
-            .unwrap_or(1)
-            .max(1) as f64
+            .map(|(_, v)| f64::from(counts(v).into_iter().max().unwrap_or(0)).max(kde_peak(v)))
+            .fold(1.0, f64::max)
             * 1.15;
         for ((condition, values), area) in self.samples.iter().zip(panels.iter()) {
             let colour = condition_colour(*condition);

@@ -33,9 +33,18 @@ pub const DEFAULT_MAX_ACCELERATION: f64 = 4.0;
 pub fn default_noise(base: &SensorConfig) -> SensorConfig {
     SensorConfig {
         threshold: base.threshold,
-        concentration: Noise { mean: 0.0, std: 0.2 * base.threshold },
-        wind_direction: Noise { mean: 0.0, std: 0.2 },
-        wind_speed: Noise { mean: 0.0, std: 0.05 },
+        concentration: Noise {
+            mean: 0.0,
+            std: 0.2 * base.threshold,
+        },
+        wind_direction: Noise {
+            mean: 0.0,
+            std: 0.2,
+        },
+        wind_speed: Noise {
+            mean: 0.0,
+            std: 0.05,
+        },
     }
 }
 
@@ -56,7 +65,13 @@ pub enum Model {
 
 impl Model {
     /// Every model, in simulation order.
-    pub const ALL: [Model; 5] = [Model::Plane2d, Model::Mothpy3d, Model::Accel, Model::Noise, Model::Both];
+    pub const ALL: [Model; 5] = [
+        Model::Plane2d,
+        Model::Mothpy3d,
+        Model::Accel,
+        Model::Noise,
+        Model::Both,
+    ];
 
     /// The paper's name of the model.
     pub fn title(self) -> &'static str {
@@ -77,7 +92,11 @@ impl Model {
         } else {
             DEFAULT_MAX_ACCELERATION
         };
-        let noisy = if base.sensor.is_exact() { default_noise(&base.sensor) } else { base.sensor.clone() };
+        let noisy = if base.sensor.is_exact() {
+            default_noise(&base.sensor)
+        } else {
+            base.sensor.clone()
+        };
         let exact = SensorConfig::exact(base.sensor.threshold);
         let (planar, accel, noise) = match self {
             Model::Plane2d => (true, false, false),
@@ -105,13 +124,34 @@ pub struct FitConfig {
 impl FitConfig {
     /// Every configuration the fit reports: Table 1's four, then the 2D model in XY, XZ, YZ.
     pub const ALL: [FitConfig; 7] = [
-        FitConfig { model: Model::Mothpy3d, axes: Axes::Xyz },
-        FitConfig { model: Model::Accel, axes: Axes::Xyz },
-        FitConfig { model: Model::Noise, axes: Axes::Xyz },
-        FitConfig { model: Model::Both, axes: Axes::Xyz },
-        FitConfig { model: Model::Plane2d, axes: Axes::Xy },
-        FitConfig { model: Model::Plane2d, axes: Axes::Xz },
-        FitConfig { model: Model::Plane2d, axes: Axes::Yz },
+        FitConfig {
+            model: Model::Mothpy3d,
+            axes: Axes::Xyz,
+        },
+        FitConfig {
+            model: Model::Accel,
+            axes: Axes::Xyz,
+        },
+        FitConfig {
+            model: Model::Noise,
+            axes: Axes::Xyz,
+        },
+        FitConfig {
+            model: Model::Both,
+            axes: Axes::Xyz,
+        },
+        FitConfig {
+            model: Model::Plane2d,
+            axes: Axes::Xy,
+        },
+        FitConfig {
+            model: Model::Plane2d,
+            axes: Axes::Xz,
+        },
+        FitConfig {
+            model: Model::Plane2d,
+            axes: Axes::Yz,
+        },
     ];
 
     /// The paper's Table 1 (MAE and R²).
@@ -159,9 +199,13 @@ mod tests {
     fn models_switch_exactly_their_modifications() {
         let base = Scenario::default();
         let s = Model::Mothpy3d.scenario(&base);
-        assert!(!s.flight.planar && s.flight.max_acceleration == f64::INFINITY && s.sensor.is_exact());
+        assert!(
+            !s.flight.planar && s.flight.max_acceleration == f64::INFINITY && s.sensor.is_exact()
+        );
         let s = Model::Plane2d.scenario(&base);
-        assert!(s.flight.planar && s.flight.max_acceleration == f64::INFINITY && s.sensor.is_exact());
+        assert!(
+            s.flight.planar && s.flight.max_acceleration == f64::INFINITY && s.sensor.is_exact()
+        );
         let s = Model::Accel.scenario(&base);
         assert!(s.flight.max_acceleration.is_finite() && s.sensor.is_exact());
         let s = Model::Noise.scenario(&base);
@@ -177,12 +221,21 @@ mod tests {
     fn the_base_scenarios_own_bound_and_noise_are_used() {
         let mut base = Scenario::default();
         base.flight.max_acceleration = 1.5;
-        base.sensor = SensorConfig { wind_speed: Noise { mean: 0.0, std: 0.11 }, ..SensorConfig::exact(7.0) };
+        base.sensor = SensorConfig {
+            wind_speed: Noise {
+                mean: 0.0,
+                std: 0.11,
+            },
+            ..SensorConfig::exact(7.0)
+        };
         let s = Model::Both.scenario(&base);
         assert_eq!(s.flight.max_acceleration, 1.5);
         assert_eq!(s.sensor.wind_speed.std, 0.11);
         assert_eq!(s.sensor.concentration, Noise::NONE);
-        assert_eq!(Model::Mothpy3d.scenario(&base).sensor, SensorConfig::exact(7.0));
+        assert_eq!(
+            Model::Mothpy3d.scenario(&base).sensor,
+            SensorConfig::exact(7.0)
+        );
         // An exact base sensor gets the default noise, relative to its threshold.
         base.sensor = SensorConfig::exact(10.0);
         assert_eq!(Model::Noise.scenario(&base).sensor.concentration.std, 2.0);

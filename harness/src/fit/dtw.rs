@@ -56,10 +56,13 @@ const LEFT: u8 = 2;
 
 /// Receives each band row's backpointers; `()` discards them (the distance-only case).
 trait Trace {
+    /// Whether backpointers are wanted at all (if not, the DP skips computing them).
+    const RECORD: bool;
     fn row(&mut self, lo: usize, dirs: &[u8]);
 }
 
 impl Trace for () {
+    const RECORD: bool = false;
     #[inline]
     fn row(&mut self, _lo: usize, _dirs: &[u8]) {}
 }
@@ -72,6 +75,7 @@ struct Backpointers {
 }
 
 impl Trace for Backpointers {
+    const RECORD: bool = true;
     fn row(&mut self, lo: usize, dirs: &[u8]) {
         self.rows.push((self.dirs.len(), lo));
         self.dirs.extend_from_slice(dirs);
@@ -95,7 +99,7 @@ where
     let mut prev = vec![f64::INFINITY; m + 1];
     let mut cur = vec![f64::INFINITY; m + 1];
     let mut costs = vec![0.0; m];
-    let mut dirs = vec![DIAGONAL; m];
+    let mut dirs = vec![DIAGONAL; if T::RECORD { m } else { 0 }];
     prev[0] = 0.0;
     for (i, p) in a.iter().enumerate() {
         let (lo, hi) = band_columns(i, n, m, band);
@@ -105,23 +109,37 @@ where
         }
         cur[lo] = f64::INFINITY;
         let mut left = f64::INFINITY;
-        for j in lo..=hi {
-            let (diag, up) = (prev[j], prev[j + 1]);
-            let (mut best, mut dir) = (diag, DIAGONAL);
-            if up < best {
-                (best, dir) = (up, UP);
+        if T::RECORD {
+            for j in lo..=hi {
+                let (diag, up) = (prev[j], prev[j + 1]);
+                let (mut best, mut dir) = (diag, DIAGONAL);
+                if up < best {
+                    (best, dir) = (up, UP);
+                }
+                if left < best {
+                    (best, dir) = (left, LEFT);
+                }
+                left = costs[j] + best;
+                cur[j + 1] = left;
+                dirs[j] = dir;
             }
-            if left < best {
-                (best, dir) = (left, LEFT);
+            trace.row(lo, &dirs[lo..=hi]);
+        } else {
+            // Distance only: branch-free minimum, no bounds checks; the chain through `left` is
+            // the only dependency between cells.
+            let above = prev[lo..=hi + 1].windows(2);
+            for ((c, out), p) in costs[lo..=hi]
+                .iter()
+                .zip(&mut cur[lo + 1..=hi + 1])
+                .zip(above)
+            {
+                left = c + p[0].min(p[1]).min(left);
+                *out = left;
             }
-            left = costs[j] + best;
-            cur[j + 1] = left;
-            dirs[j] = dir;
         }
         if hi + 2 <= m {
             cur[hi + 2] = f64::INFINITY;
         }
-        trace.row(lo, &dirs[lo..=hi]);
         std::mem::swap(&mut prev, &mut cur);
     }
     prev[m]
@@ -160,7 +178,10 @@ where
     if a.is_empty() || b.is_empty() {
         return None;
     }
-    let mut back = Backpointers { rows: Vec::with_capacity(a.len()), dirs: Vec::new() };
+    let mut back = Backpointers {
+        rows: Vec::with_capacity(a.len()),
+        dirs: Vec::new(),
+    };
     let distance = fill(a, b, band, cost, &mut back);
     let (mut i, mut j) = (a.len() - 1, b.len() - 1);
     let mut path = vec![(i, j)];
@@ -229,7 +250,10 @@ mod tests {
             let (a, b) = (random_walk(&mut rng, n), random_walk(&mut rng, m));
             let full = distance(&a, &b, None);
             assert!(close(full, reference(&a, &b, None)), "{n}x{m}");
-            assert!(close(full, distance(&a, &b, Some(n.max(m)))), "{n}x{m} wide band");
+            assert!(
+                close(full, distance(&a, &b, Some(n.max(m)))),
+                "{n}x{m} wide band"
+            );
             let path = warping_path(&a, &b, None).unwrap();
             assert!(close(path.distance, full));
         }
@@ -238,7 +262,13 @@ mod tests {
     #[test]
     fn banded_is_exact_within_the_band_and_never_below_full() {
         let mut rng = crate::rng::stream(2, crate::rng::Domain::Stats, 0);
-        for (n, m, r) in [(30, 30, 0), (30, 30, 3), (25, 40, 2), (40, 25, 5), (50, 50, 10)] {
+        for (n, m, r) in [
+            (30, 30, 0),
+            (30, 30, 3),
+            (25, 40, 2),
+            (40, 25, 5),
+            (50, 50, 10),
+        ] {
             let (a, b) = (random_walk(&mut rng, n), random_walk(&mut rng, m));
             let banded = distance(&a, &b, Some(r));
             assert!(close(banded, reference(&a, &b, Some(r))), "{n}x{m} r={r}");
@@ -295,7 +325,9 @@ mod tests {
         // The band is widened by the length difference (10), which covers j = 2i.
         assert_eq!(distance(&a, &b, Some(0)), 0.0);
         // Lockstep on a 3-sample shift cannot absorb it: (i, i) pairs differ by up to 3.
-        let c: Vec<[f64; 3]> = (0..10).map(|i| [(i as f64 - 3.0).max(0.0), 0.0, 0.0]).collect();
+        let c: Vec<[f64; 3]> = (0..10)
+            .map(|i| [(i as f64 - 3.0).max(0.0), 0.0, 0.0])
+            .collect();
         assert_eq!(distance(&a, &c, Some(0)), 3.0 * 10.0 - 3.0 - 2.0 - 1.0);
         // a[7..10] = 7, 8, 9 exceed max(c) = 6: at least 1 + 2 + 3, and the band allows it.
         assert_eq!(distance(&a, &c, Some(3)), 6.0);
@@ -330,7 +362,10 @@ mod tests {
         for (n, m, band, want) in expected {
             let (a, b) = (test_series(n, 0.0), test_series(m, 0.5));
             let got = distance_with(&a, &b, band, squared_euclidean).sqrt();
-            assert!((got - want).abs() < 1e-9, "{n}x{m} {band:?}: {got} vs {want}");
+            assert!(
+                (got - want).abs() < 1e-9,
+                "{n}x{m} {band:?}: {got} vs {want}"
+            );
         }
     }
 

@@ -4,8 +4,8 @@
 //! the fixed simulator tick) is resampled by linear interpolation at `count` instants evenly
 //! spread from its first to its last sample, `u = 0, 1/(count−1), …, 1`, and the k-th mean point
 //! is the average of the runs' k-th points. Normalised time (rather than arc length) keeps the
-//! mean route's speed profile: a run that hovers stays put in time, as a moth does. Every run
-//! counts, whatever its outcome, as in the paper ("the average route" of 100 runs).
+//! mean route's speed profile: a run that hovers stays put in time, as a moth does. Which runs
+//! are averaged is the caller's choice (the fit uses those that reached the source).
 
 /// `series` linearly interpolated at `count` points evenly spaced over its sample index.
 /// A single-sample series is repeated; an empty one gives an empty result.
@@ -56,9 +56,21 @@ mod tests {
     fn resampling_hits_the_ends_and_interpolates_linearly() {
         let s = [[0.0, 0.0, 0.0], [1.0, 10.0, 0.0], [3.0, 20.0, 1.0]];
         let r = resample_normalised(&s, 5);
-        assert_eq!(r, [[0.0, 0.0, 0.0], [0.5, 5.0, 0.0], [1.0, 10.0, 0.0], [2.0, 15.0, 0.5], [3.0, 20.0, 1.0]]);
+        assert_eq!(
+            r,
+            [
+                [0.0, 0.0, 0.0],
+                [0.5, 5.0, 0.0],
+                [1.0, 10.0, 0.0],
+                [2.0, 15.0, 0.5],
+                [3.0, 20.0, 1.0]
+            ]
+        );
         assert_eq!(resample_normalised(&s, 1), [[0.0, 0.0, 0.0]]);
-        assert_eq!(resample_normalised(&[[1.0, 2.0, 3.0]], 2), [[1.0, 2.0, 3.0]; 2]);
+        assert_eq!(
+            resample_normalised(&[[1.0, 2.0, 3.0]], 2),
+            [[1.0, 2.0, 3.0]; 2]
+        );
     }
 
     #[test]

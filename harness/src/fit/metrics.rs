@@ -73,17 +73,27 @@ impl fmt::Display for Axes {
 /// Mean Euclidean distance between `measured[i]` and `route[j]` over the path pairs.
 /// NaN for an empty path.
 pub fn mae(measured: &[[f64; 3]], route: &[[f64; 3]], path: &[(usize, usize)]) -> f64 {
-    let sum: f64 = path.iter().map(|&(i, j)| super::dtw::euclidean(&measured[i], &route[j])).sum();
+    let sum: f64 = path
+        .iter()
+        .map(|&(i, j)| super::dtw::euclidean(&measured[i], &route[j]))
+        .sum();
     sum / path.len() as f64
 }
 
 /// R² of the aligned route as a prediction of the measured coordinates (module docs).
 /// `path` must be a warping path over `measured` (every index `0..n` appears, in order).
 /// `None` when the measured track has no variance.
-pub fn r_squared(measured: &[[f64; 3]], route: &[[f64; 3]], path: &[(usize, usize)]) -> Option<f64> {
+pub fn r_squared(
+    measured: &[[f64; 3]],
+    route: &[[f64; 3]],
+    path: &[(usize, usize)],
+) -> Option<f64> {
     let n = measured.len() as f64;
     let mean: [f64; 3] = std::array::from_fn(|a| measured.iter().map(|p| p[a]).sum::<f64>() / n);
-    let ss_tot: f64 = measured.iter().map(|p| (0..3).map(|a| (p[a] - mean[a]).powi(2)).sum::<f64>()).sum();
+    let ss_tot: f64 = measured
+        .iter()
+        .map(|p| (0..3).map(|a| (p[a] - mean[a]).powi(2)).sum::<f64>())
+        .sum();
     let mut ss_res = 0.0;
     for group in path.chunk_by(|x, y| x.0 == y.0) {
         let i = group[0].0;
@@ -102,7 +112,9 @@ mod tests {
 
     #[test]
     fn perfect_prediction_has_r2_one_and_zero_mae() {
-        let m: Vec<[f64; 3]> = (0..20).map(|i| [i as f64, (i as f64).sin(), 0.1 * i as f64]).collect();
+        let m: Vec<[f64; 3]> = (0..20)
+            .map(|i| [i as f64, (i as f64).sin(), 0.1 * i as f64])
+            .collect();
         let al = super::super::dtw::warping_path(&m, &m, Some(3)).unwrap();
         assert_eq!(r_squared(&m, &m, &al.path), Some(1.0));
         assert_eq!(mae(&m, &m, &al.path), 0.0);
@@ -126,7 +138,12 @@ mod tests {
     fn a_sample_matched_to_several_route_points_is_predicted_by_their_mean() {
         // Sample 1 (x = 1) is matched to route points x = 0.5 and 1.5: prediction 1, no error.
         let m = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]];
-        let r = [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [1.5, 0.0, 0.0], [2.0, 0.0, 0.0]];
+        let r = [
+            [0.0, 0.0, 0.0],
+            [0.5, 0.0, 0.0],
+            [1.5, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+        ];
         let path = [(0, 0), (1, 1), (1, 2), (2, 3)];
         assert_eq!(r_squared(&m, &r, &path), Some(1.0));
         // The MAE counts the pairs: (0 + 0.5 + 0.5 + 0) / 4.

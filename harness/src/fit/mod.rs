@@ -2,8 +2,9 @@
 //!
 //! For each measured flight (resampled to the scenario's `dt`, [`resample`]) and each simulator
 //! configuration ([`configs`]), the simulator is run N times (paper: 100) from the measured
-//! flight's first point, in its condition (undisturbed when the file has none); the runs are
-//! averaged in normalised time into a mean route with as many points as the measured track
+//! flight's first point, in its condition (undisturbed when the file has none); the runs that
+//! reached the source (as the measured flights did; all runs if none did) are averaged in
+//! normalised time into a mean route with as many points as the measured track
 //! ([`mean_route`]); the mean route is aligned with the measured track by banded 3D DTW
 //! ([`dtw`], Euclidean local cost, band radius `ceil(band_fraction · n)`); and the fit is scored
 //! by the MAE along the warping path and R² ([`metrics`]). [`report`] turns the per-flight scores
@@ -23,6 +24,7 @@ pub mod resample;
 pub mod transform;
 
 use crate::condition::Condition;
+use crate::flight::{FlightRecord, Outcome};
 use crate::rng::{Domain, stream_key};
 use crate::runner::simulate_from;
 use crate::scenario::{Scenario, ScenarioError};
@@ -50,7 +52,12 @@ pub struct FitOptions {
 
 impl Default for FitOptions {
     fn default() -> Self {
-        Self { runs: 100, seed: 0, band_fraction: 0.1, configs: FitConfig::ALL.to_vec() }
+        Self {
+            runs: 100,
+            seed: 0,
+            band_fraction: 0.1,
+            configs: FitConfig::ALL.to_vec(),
+        }
     }
 }
 
@@ -85,7 +92,9 @@ pub enum FitError {
         source: Box<ScenarioError>,
     },
     /// A measured flight spans fewer than the stencil's samples at the scenario's `dt`.
-    #[error("flight `{flight}` has {samples} samples at dt = {dt} s; at least {MIN_SAMPLES} are needed")]
+    #[error(
+        "flight `{flight}` has {samples} samples at dt = {dt} s; at least {MIN_SAMPLES} are needed"
+    )]
     TooShort {
         /// The measured flight.
         flight: String,
@@ -111,7 +120,9 @@ pub fn fit_flights(
     progress: Option<&ProgressBar>,
 ) -> Result<Vec<FlightFit>, FitError> {
     if options.runs == 0 {
-        return Err(FitError::Options("the number of simulated runs must be at least 1".into()));
+        return Err(FitError::Options(
+            "the number of simulated runs must be at least 1".into(),
+        ));
     }
     if !(options.band_fraction.is_finite() && options.band_fraction >= 0.0) {
         return Err(FitError::Options(format!(
@@ -123,7 +134,12 @@ pub fn fit_flights(
         .par_iter()
         .enumerate()
         .map(|(f, track)| {
-            let fits = fit_one(track, base, options, stream_key(options.seed, Domain::Fit, f as u64));
+            let fits = fit_one(
+                track,
+                base,
+                options,
+                stream_key(options.seed, Domain::Fit, f as u64),
+            );
             if let Some(bar) = progress {
                 bar.inc(1);
             }
@@ -138,11 +154,20 @@ pub fn fit_flights(
 }
 
 /// The fits of one measured flight, simulating each needed model once.
-fn fit_one(track: &Track, base: &Scenario, options: &FitOptions, seed: u64) -> Result<Vec<FlightFit>, FitError> {
+fn fit_one(
+    track: &Track,
+    base: &Scenario,
+    options: &FitOptions,
+    seed: u64,
+) -> Result<Vec<FlightFit>, FitError> {
     let measured = resample::resample(track, base.dt);
     let n = measured.len();
     if n < MIN_SAMPLES {
-        return Err(FitError::TooShort { flight: track.flight.clone(), samples: n, dt: base.dt });
+        return Err(FitError::TooShort {
+            flight: track.flight.clone(),
+            samples: n,
+            dt: base.dt,
+        });
     }
     let condition = track.condition.unwrap_or(Condition::Undisturbed);
     let band = (options.band_fraction * n as f64).ceil() as usize;
@@ -153,23 +178,145 @@ fn fit_one(track: &Track, base: &Scenario, options: &FitOptions, seed: u64) -> R
             Entry::Occupied(e) => e.into_mut(),
             Entry::Vacant(e) => {
                 let scenario = config.model.scenario(base);
-                let runs = simulate_from(&scenario, condition, measured.pos[0], options.runs, seed, None)
-                    .map_err(|source| FitError::Simulation {
-                        flight: track.flight.clone(),
-                        config: config.model.title(),
-                        source: Box::new(source),
-                    })?;
-                let paths: Vec<&[[f64; 3]]> = runs.iter().map(|r| r.track.pos.as_slice()).collect();
+                let runs = simulate_from(
+                    &scenario,
+                    condition,
+                    measured.pos[0],
+                    options.runs,
+                    seed,
+                    None,
+                )
+                .map_err(|source| FitError::Simulation {
+                    flight: track.flight.clone(),
+                    config: config.model.title(),
+                    source: Box::new(source),
+                })?;
+                // Like the measured flights, only runs that reached the source count (all runs
+                // if none did).
+                let reached = |r: &&FlightRecord| r.outcome == Outcome::Source;
+                let successful: Vec<&FlightRecord> = runs.iter().filter(reached).collect();
+                let used = if successful.is_empty() {
+                    runs.iter().collect()
+                } else {
+                    successful
+                };
+                let paths: Vec<&[[f64; 3]]> = used.iter().map(|r| r.track.pos.as_slice()).collect();
                 e.insert(mean_route::mean_route(&paths, n))
             }
         };
-        let (m, r) = (config.axes.project_all(&measured.pos), config.axes.project_all(route));
-        let alignment = dtw::warping_path(&m, &r, Some(band))
-            .ok_or_else(|| FitError::TooShort { flight: track.flight.clone(), samples: n, dt: base.dt })?;
-        let r2 = metrics::r_squared(&m, &r, &alignment.path)
-            .ok_or_else(|| FitError::NoVariance { flight: track.flight.clone() })?;
-        fits.push(FlightFit { flight: track.flight.clone(), config, mae: metrics::mae(&m, &r, &alignment.path), r2 });
+        let (m, r) = (
+            config.axes.project_all(&measured.pos),
+            config.axes.project_all(route),
+        );
+        let alignment =
+            dtw::warping_path(&m, &r, Some(band)).ok_or_else(|| FitError::TooShort {
+                flight: track.flight.clone(),
+                samples: n,
+                dt: base.dt,
+            })?;
+        let r2 =
+            metrics::r_squared(&m, &r, &alignment.path).ok_or_else(|| FitError::NoVariance {
+                flight: track.flight.clone(),
+            })?;
+        fits.push(FlightFit {
+            flight: track.flight.clone(),
+            config,
+            mae: metrics::mae(&m, &r, &alignment.path),
+            r2,
+        });
     }
     Ok(fits)
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn short_scenario() -> Scenario {
+        let mut s = Scenario::default();
+        s.puffs.warmup = 5.0;
+        s.flight.time_limit = 3.0;
+        s
+    }
+
+    fn line(flight: &str, y: f64) -> Track {
+        let t: Vec<f64> = (0..60).map(|i| i as f64 * 0.03).collect();
+        let pos = t
+            .iter()
+            .map(|&t| [2.0 - 0.4 * t, y + 0.03 * (4.0 * t).sin(), 0.0])
+            .collect();
+        Track {
+            flight: flight.into(),
+            condition: None,
+            t,
+            pos,
+            vel: None,
+            phase: None,
+            odor: None,
+        }
+    }
+
+    #[test]
+    fn the_fit_is_identical_for_any_thread_count() {
+        let (scenario, tracks) = (short_scenario(), [line("a", 0.0), line("b", 0.1)]);
+        let options = FitOptions {
+            runs: 4,
+            seed: 3,
+            ..FitOptions::default()
+        };
+        let run = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| fit_flights(&tracks, &scenario, &options, None).unwrap())
+        };
+        let one = run(1);
+        assert_eq!(one.len(), 2 * FitConfig::ALL.len());
+        assert_eq!(one, run(2));
+        // Flights and configurations come out in input order.
+        assert_eq!(one[0].flight, "a");
+        assert_eq!(one[FitConfig::ALL.len()].flight, "b");
+        assert!(
+            one.iter()
+                .zip(FitConfig::ALL.iter().cycle())
+                .all(|(f, c)| f.config == *c)
+        );
+    }
+
+    #[test]
+    fn bad_options_and_short_or_still_flights_are_errors() {
+        let scenario = short_scenario();
+        let tracks = [line("a", 0.0)];
+        let zero = FitOptions {
+            runs: 0,
+            ..FitOptions::default()
+        };
+        assert!(matches!(
+            fit_flights(&tracks, &scenario, &zero, None),
+            Err(FitError::Options(_))
+        ));
+        let nan = FitOptions {
+            band_fraction: f64::NAN,
+            ..FitOptions::default()
+        };
+        assert!(matches!(
+            fit_flights(&tracks, &scenario, &nan, None),
+            Err(FitError::Options(_))
+        ));
+        let mut short = line("s", 0.0);
+        short.t.truncate(2);
+        short.pos.truncate(2);
+        let options = FitOptions {
+            runs: 1,
+            configs: vec![FitConfig::ALL[0]],
+            ..FitOptions::default()
+        };
+        let e = fit_flights(&[short], &scenario, &options, None).unwrap_err();
+        assert!(e.to_string().contains("flight `s` has 3 samples"), "{e}");
+        let mut still = line("z", 0.0);
+        still.pos.iter_mut().for_each(|p| *p = [1.0, 0.0, 0.0]);
+        let e = fit_flights(&[still], &scenario, &options, None).unwrap_err();
+        assert!(matches!(e, FitError::NoVariance { .. }), "{e}");
+    }
+}

@@ -12,9 +12,11 @@ use super::FlightFit;
 use super::configs::FitConfig;
 use super::resample::resample;
 use crate::segment::features::stencil_velocity;
-use crate::stats::anderson_darling::{AdError, AndersonDarling, PValue, SIGNIFICANCE_LEVELS, anderson_ksamp};
-use crate::stats::pca::{AxisShares, axis_shares, pooled_covariance};
 use crate::stats::Summary;
+use crate::stats::anderson_darling::{
+    AdError, AndersonDarling, PValue, SIGNIFICANCE_LEVELS, anderson_ksamp,
+};
+use crate::stats::pca::{AxisShares, axis_shares, pooled_covariance};
 use crate::tracks::Track;
 use std::fmt::Write as _;
 use std::io::{self, Write};
@@ -84,7 +86,10 @@ pub struct Report {
 }
 
 fn values(fits: &[FlightFit], config: FitConfig, metric: Metric) -> Vec<f64> {
-    fits.iter().filter(|f| f.config == config).map(|f| metric.of(f)).collect()
+    fits.iter()
+        .filter(|f| f.config == config)
+        .map(|f| metric.of(f))
+        .collect()
 }
 
 fn summaries(fits: &[FlightFit], table: &[FitConfig]) -> Vec<ConfigSummary> {
@@ -102,7 +107,11 @@ fn summaries(fits: &[FlightFit], table: &[FitConfig]) -> Vec<ConfigSummary> {
 fn test(fits: &[FlightFit], configs: &[FitConfig], metric: Metric) -> AdTest {
     let samples: Vec<Vec<f64>> = configs.iter().map(|&c| values(fits, c, metric)).collect();
     let refs: Vec<&[f64]> = samples.iter().map(Vec::as_slice).collect();
-    AdTest { configs: configs.to_vec(), metric, result: anderson_ksamp(&refs) }
+    AdTest {
+        configs: configs.to_vec(),
+        metric,
+        result: anderson_ksamp(&refs),
+    }
 }
 
 impl Report {
@@ -112,23 +121,40 @@ impl Report {
         let table1 = summaries(fits, &FitConfig::TABLE1);
         let table2 = summaries(fits, &FitConfig::TABLE2);
         let mut tests = Vec::new();
-        for (table, metrics) in [(&table1, &[Metric::R2, Metric::Mae][..]), (&table2, &[Metric::R2][..])] {
+        for (table, metrics) in [
+            (&table1, &[Metric::R2, Metric::Mae][..]),
+            (&table2, &[Metric::R2][..]),
+        ] {
             let configs: Vec<FitConfig> = table.iter().map(|s| s.config).collect();
             if configs.len() < 2 {
                 continue;
             }
             tests.extend(metrics.iter().map(|&m| test(fits, &configs, m)));
             if configs.len() > 2 && configs[0] == FitConfig::ALL[0] {
-                tests.extend(configs[1..].iter().map(|&other| test(fits, &[configs[0], other], Metric::R2)));
+                tests.extend(
+                    configs[1..]
+                        .iter()
+                        .map(|&other| test(fits, &[configs[0], other], Metric::R2)),
+                );
             }
         }
         let positions: Vec<Vec<[f64; 3]>> = measured.iter().map(|t| resample(t, dt).pos).collect();
-        let velocities: Vec<Vec<[f64; 3]>> = positions.iter().filter_map(|p| stencil_velocity(p, dt)).collect();
+        let velocities: Vec<Vec<[f64; 3]>> = positions
+            .iter()
+            .filter_map(|p| stencil_velocity(p, dt))
+            .collect();
         let shares = |series: &[Vec<[f64; 3]>]| {
             let refs: Vec<&[[f64; 3]]> = series.iter().map(Vec::as_slice).collect();
             pooled_covariance(&refs).and_then(|c| axis_shares(&c))
         };
-        Self { table1, table2, tests, pca: shares(&positions), pca_velocity: shares(&velocities), flights: measured.len() }
+        Self {
+            table1,
+            table2,
+            tests,
+            pca: shares(&positions),
+            pca_velocity: shares(&velocities),
+            flights: measured.len(),
+        }
     }
 
     /// Table 1 as markdown: rows MAE and R², one column per configuration.
@@ -171,10 +197,20 @@ impl Report {
                         PValue::Floored => format!("< {}", r.p_value),
                     };
                     let diff = if r.p_value < 0.05 { "yes" } else { "no" };
-                    let _ = writeln!(s, "| {names} | {} | {:.3} | {:.3} | {p} | {diff} |", t.metric.name(), r.statistic, r.critical_values[2]);
+                    let _ = writeln!(
+                        s,
+                        "| {names} | {} | {:.3} | {:.3} | {p} | {diff} |",
+                        t.metric.name(),
+                        r.statistic,
+                        r.critical_values[2]
+                    );
                 }
                 Err(e) => {
-                    let _ = writeln!(s, "| {names} | {} | – | – | – | n/a: {e} |", t.metric.name());
+                    let _ = writeln!(
+                        s,
+                        "| {names} | {} | – | – | – | n/a: {e} |",
+                        t.metric.name()
+                    );
                 }
             }
         }
@@ -187,7 +223,10 @@ impl Report {
             "# PCA: each axis' share of the measured tracks' variance\n\nPooled within-flight \
              covariance; share of axis a = Σ_k λ_k·v_k[a]² / Σ_k λ_k (paper: X 42 %, Y 35 %, Z 23 %).\n",
         );
-        for (what, unit, pca) in [("positions", "m²", &self.pca), ("velocities", "m²/s²", &self.pca_velocity)] {
+        for (what, unit, pca) in [
+            ("positions", "m²", &self.pca),
+            ("velocities", "m²/s²", &self.pca_velocity),
+        ] {
             let _ = writeln!(s, "\n## Of the {what}\n");
             let Some(p) = pca else {
                 let _ = writeln!(s, "The measured {what} have no variance.");
@@ -197,9 +236,19 @@ impl Report {
             for (axis, share) in ["X", "Y", "Z"].iter().zip(p.share) {
                 let _ = writeln!(s, "| {axis} | {:.1} % |", 100.0 * share);
             }
-            let _ = writeln!(s, "\n| component | eigenvalue ({unit}) | x | y | z |\n|---|---|---|---|---|");
+            let _ = writeln!(
+                s,
+                "\n| component | eigenvalue ({unit}) | x | y | z |\n|---|---|---|---|---|"
+            );
             for (k, (l, v)) in p.eigenvalues.iter().zip(&p.components).enumerate() {
-                let _ = writeln!(s, "| {} | {l:.5} | {:.3} | {:.3} | {:.3} |", k + 1, v[0], v[1], v[2]);
+                let _ = writeln!(
+                    s,
+                    "| {} | {l:.5} | {:.3} | {:.3} | {:.3} |",
+                    k + 1,
+                    v[0],
+                    v[1],
+                    v[2]
+                );
             }
         }
         s
@@ -256,7 +305,7 @@ impl Report {
     pub fn write_pca_csv(&self, w: &mut dyn Write) -> io::Result<()> {
         writeln!(w, "of,axis,share")?;
         for (what, pca) in [("position", &self.pca), ("velocity", &self.pca_velocity)] {
-            for p in pca {
+            if let Some(p) = pca {
                 for (axis, share) in ["x", "y", "z"].iter().zip(p.share) {
                     writeln!(w, "{what},{axis},{share}")?;
                 }
@@ -270,7 +319,14 @@ impl Report {
 pub fn write_fit_csv(w: &mut dyn Write, fits: &[FlightFit]) -> io::Result<()> {
     writeln!(w, "flight,config,mae,r2")?;
     for f in fits {
-        writeln!(w, "{},{},{},{}", csv_field(&f.flight), f.config.name(), f.mae, f.r2)?;
+        writeln!(
+            w,
+            "{},{},{},{}",
+            csv_field(&f.flight),
+            f.config.name(),
+            f.mae,
+            f.r2
+        )?;
     }
     Ok(())
 }
@@ -285,11 +341,19 @@ fn csv_field(s: &str) -> String {
 }
 
 fn join(configs: &[FitConfig]) -> String {
-    configs.iter().map(|c| c.title()).collect::<Vec<_>>().join(" vs ")
+    configs
+        .iter()
+        .map(|c| c.title())
+        .collect::<Vec<_>>()
+        .join(" vs ")
 }
 
 fn join_csv(configs: &[FitConfig]) -> String {
-    configs.iter().map(|c| c.name()).collect::<Vec<_>>().join(" vs ")
+    configs
+        .iter()
+        .map(|c| c.name())
+        .collect::<Vec<_>>()
+        .join(" vs ")
 }
 
 fn table_markdown(s: &mut String, table: &[ConfigSummary], with_mae: bool) {
@@ -319,7 +383,12 @@ mod tests {
     use super::*;
 
     fn fit(flight: usize, config: FitConfig, mae: f64, r2: f64) -> FlightFit {
-        FlightFit { flight: flight.to_string(), config, mae, r2 }
+        FlightFit {
+            flight: flight.to_string(),
+            config,
+            mae,
+            r2,
+        }
     }
 
     #[test]
@@ -327,7 +396,12 @@ mod tests {
         let mut fits = Vec::new();
         for f in 0..6 {
             for (k, &c) in FitConfig::ALL.iter().enumerate() {
-                fits.push(fit(f, c, 0.1 * k as f64 + 0.01 * f as f64, 0.5 + 0.01 * (f * (k + 1)) as f64));
+                fits.push(fit(
+                    f,
+                    c,
+                    0.1 * k as f64 + 0.01 * f as f64,
+                    0.5 + 0.01 * (f * (k + 1)) as f64,
+                ));
             }
         }
         let report = Report::new(&fits, &[], 0.01);
@@ -341,17 +415,28 @@ mod tests {
         assert!(report.tests.iter().all(|t| t.result.is_ok()));
         assert!(report.pca.is_none());
         let md = report.table1_markdown();
-        assert!(md.contains("| **MAE** (m) |") && md.contains("MothPy-3D + noisy input"), "{md}");
+        assert!(
+            md.contains("| **MAE** (m) |") && md.contains("MothPy-3D + noisy input"),
+            "{md}"
+        );
         let mut csv = Vec::new();
         Report::write_table_csv(&mut csv, &report.table2).unwrap();
         let csv = String::from_utf8(csv).unwrap();
         assert_eq!(csv.lines().count(), 5);
-        assert!(csv.lines().nth(2).unwrap().starts_with("mothpy-2d-xy,\"MothPy-2D XY\",6,"));
+        assert!(
+            csv.lines()
+                .nth(2)
+                .unwrap()
+                .starts_with("mothpy-2d-xy,\"MothPy-2D XY\",6,")
+        );
     }
 
     #[test]
     fn a_single_flight_gives_tests_with_reasons_not_numbers() {
-        let fits: Vec<FlightFit> = FitConfig::ALL.iter().map(|&c| fit(0, c, 0.1, 0.5)).collect();
+        let fits: Vec<FlightFit> = FitConfig::ALL
+            .iter()
+            .map(|&c| fit(0, c, 0.1, 0.5))
+            .collect();
         let report = Report::new(&fits, &[], 0.01);
         assert!(report.tests.iter().all(|t| t.result.is_err()));
         let mut csv = Vec::new();
@@ -369,7 +454,10 @@ mod tests {
     fn fit_csv_quotes_awkward_flight_names() {
         let mut out = Vec::new();
         write_fit_csv(&mut out, &[fit(0, FitConfig::ALL[0], 0.25, 0.5)]).unwrap();
-        assert_eq!(String::from_utf8(out).unwrap(), "flight,config,mae,r2\n0,mothpy-3d,0.25,0.5\n");
+        assert_eq!(
+            String::from_utf8(out).unwrap(),
+            "flight,config,mae,r2\n0,mothpy-3d,0.25,0.5\n"
+        );
         assert_eq!(csv_field("a,b"), "\"a,b\"");
     }
 }

@@ -89,6 +89,9 @@ mod tests {
     fn a_coarser_grid_picks_midpoints() {
         let r = resample(&track(&[0.0, 1.0, 2.0, 3.0], &[0.0, 10.0, 0.0, 10.0]), 1.5);
         assert_eq!(r.t, [0.0, 1.5, 3.0]);
-        assert_eq!(r.pos.iter().map(|p| p[0]).collect::<Vec<_>>(), [0.0, 5.0, 10.0]);
+        assert_eq!(
+            r.pos.iter().map(|p| p[0]).collect::<Vec<_>>(),
+            [0.0, 5.0, 10.0]
+        );
     }
 }

@@ -63,12 +63,16 @@ struct Raw {
 
 impl Affine {
     /// The identity transform.
-    pub const IDENTITY: Affine =
-        Affine { matrix: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], offset: [0.0; 3] };
+    pub const IDENTITY: Affine = Affine {
+        matrix: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        offset: [0.0; 3],
+    };
 
     /// Applies the transform to one point.
     pub fn apply(&self, p: [f64; 3]) -> [f64; 3] {
-        std::array::from_fn(|r| (0..3).map(|c| self.matrix[r][c] * p[c]).sum::<f64>() + self.offset[r])
+        std::array::from_fn(|r| {
+            (0..3).map(|c| self.matrix[r][c] * p[c]).sum::<f64>() + self.offset[r]
+        })
     }
 
     /// Transforms a whole track: positions fully, velocities (if any) by the linear part only.
@@ -76,7 +80,10 @@ impl Affine {
         for p in &mut track.pos {
             *p = self.apply(*p);
         }
-        let linear = Affine { offset: [0.0; 3], ..*self };
+        let linear = Affine {
+            offset: [0.0; 3],
+            ..*self
+        };
         for v in track.vel.iter_mut().flatten() {
             *v = linear.apply(*v);
         }
@@ -84,8 +91,10 @@ impl Affine {
 
     /// Reads and validates a transform file.
     pub fn load(path: &Path) -> Result<Self, TransformError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| TransformError::Io { path: path.display().to_string(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| TransformError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
         Self::from_toml_str(&text, &path.display().to_string())
     }
 
@@ -93,32 +102,53 @@ impl Affine {
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, TransformError> {
         let at = |offset: usize, message: String| {
             let (line, column) = line_column(text, offset);
-            TransformError::Parse { origin: origin.to_string(), line, column, message }
+            TransformError::Parse {
+                origin: origin.to_string(),
+                line,
+                column,
+                message,
+            }
         };
-        let raw: Raw = toml::from_str(text)
-            .map_err(|e| at(e.span().map_or(0, |s| s.start), e.message().trim().to_string()))?;
+        let raw: Raw = toml::from_str(text).map_err(|e| {
+            at(
+                e.span().map_or(0, |s| s.start),
+                e.message().trim().to_string(),
+            )
+        })?;
         let m_at = raw.matrix.span().start;
         let rows = raw.matrix.get_ref();
         if rows.len() != 3 || rows.iter().any(|r| r.len() != 3) {
             return Err(at(m_at, "`matrix` must be 3 rows of 3 numbers".into()));
         }
         let matrix: [[f64; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|c| rows[r][c]));
-        if let Some((r, c)) = (0..9).map(|k| (k / 3, k % 3)).find(|&(r, c)| !matrix[r][c].is_finite()) {
+        if let Some((r, c)) = (0..9)
+            .map(|k| (k / 3, k % 3))
+            .find(|&(r, c)| !matrix[r][c].is_finite())
+        {
             return Err(at(m_at, format!("`matrix[{r}][{c}]` is not finite")));
         }
         let det = nalgebra::Matrix3::from_fn(|r, c| matrix[r][c]).determinant();
         if det.abs() < 1e-9 {
-            return Err(at(m_at, format!("`matrix` is singular (determinant {det:e}); it must be invertible")));
+            return Err(at(
+                m_at,
+                format!("`matrix` is singular (determinant {det:e}); it must be invertible"),
+            ));
         }
         let o_at = raw.offset.span().start;
         let o = raw.offset.get_ref();
         if o.len() != 3 {
-            return Err(at(o_at, format!("`offset` must be 3 numbers (m), got {}", o.len())));
+            return Err(at(
+                o_at,
+                format!("`offset` must be 3 numbers (m), got {}", o.len()),
+            ));
         }
         if let Some(k) = o.iter().position(|v| !v.is_finite()) {
             return Err(at(o_at, format!("`offset[{k}]` is not finite")));
         }
-        Ok(Affine { matrix, offset: [o[0], o[1], o[2]] })
+        Ok(Affine {
+            matrix,
+            offset: [o[0], o[1], o[2]],
+        })
     }
 }
 
@@ -135,7 +165,9 @@ mod tests {
     use super::*;
 
     fn err(text: &str) -> String {
-        Affine::from_toml_str(text, "t.toml").unwrap_err().to_string()
+        Affine::from_toml_str(text, "t.toml")
+            .unwrap_err()
+            .to_string()
     }
 
     #[test]
@@ -159,17 +191,30 @@ mod tests {
         };
         a.apply_track(&mut track);
         assert_eq!(track.pos, [[1.0, 3.0, 3.0]]);
-        assert_eq!(track.vel, Some(vec![[0.0, 1.0, 0.0]]), "velocities rotate but do not shift");
+        assert_eq!(
+            track.vel,
+            Some(vec![[0.0, 1.0, 0.0]]),
+            "velocities rotate but do not shift"
+        );
     }
 
     #[test]
     fn errors_name_file_line_column_and_key() {
         let e = err("offset = [0, 0, 0]\nmatrix = [[1, 0, 0], [0, 1, 0]]\n");
-        assert!(e.starts_with("t.toml:2:10:") && e.contains("3 rows of 3"), "{e}");
+        assert!(
+            e.starts_with("t.toml:2:10:") && e.contains("3 rows of 3"),
+            "{e}"
+        );
         let e = err("matrix = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\noffset = [0, 0]\n");
-        assert!(e.starts_with("t.toml:2:10:") && e.contains("`offset` must be 3"), "{e}");
+        assert!(
+            e.starts_with("t.toml:2:10:") && e.contains("`offset` must be 3"),
+            "{e}"
+        );
         let e = err("matrix = [[1, 0, 0], [2, 0, 0], [0, 0, 1]]\noffset = [0, 0, 0]\n");
-        assert!(e.starts_with("t.toml:1:10:") && e.contains("singular"), "{e}");
+        assert!(
+            e.starts_with("t.toml:1:10:") && e.contains("singular"),
+            "{e}"
+        );
         let e = err("matrix = [[1, 0, 0], [0, 1, 0], [0, 0, nan]]\noffset = [0, 0, 0]\n");
         assert!(e.contains("`matrix[2][2]` is not finite"), "{e}");
         let e = err("matrix = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\noffset = [0, 0, 0]\nscale = 2\n");

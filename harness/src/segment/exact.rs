@@ -71,8 +71,9 @@ pub fn solve(d: &Dispersion, min_len: usize, z: usize) -> Vec<Option<Partition>>
             let prev = &prev[(c - 2) * width..(c - 1) * width];
             let sign = label.sign();
             let mut best = (f64::NEG_INFINITY, 0);
-            for i in (c - 1) * l..=j - l {
-                let v = prev[i] + sign * d.score(i, j);
+            let lo = (c - 1) * l;
+            for (i, &f) in prev.iter().enumerate().take(j - l + 1).skip(lo) {
+                let v = f + sign * d.score(i, j);
                 if v > best.0 {
                     best = (v, i);
                 }

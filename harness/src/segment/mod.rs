@@ -12,6 +12,15 @@
 //! * [`select`]: picks `k` from the per-`k` optima (the paper's elbow, or a per-segment penalty).
 //! * [`hmm`]: a two-state HMM on the stencil velocities' heading, the alternative to picking `k`.
 //! * [`accuracy`]: agreement with a ground-truth phase sequence.
+//! * [`report`], [`evaluation`]: many flights, `labels.csv`/`summary.json`, cross-validation.
+//!
+//! The segmenter never sees the ground truth: samples before the first detection (`wait`) are
+//! segmented like any others and only excluded when scoring. The objective has two measured
+//! weaknesses that no rule for `k` can fix: a single segment always scores best as exploration
+//! (`o ≥ 0`), so a flight that only surges cannot be labelled exploitation, and a straight cast
+//! leg has as little spread as a surge. On simulated flights even the best `k` of every flight
+//! agrees with the truth on only ≈ 94.5 % of samples, which is why the default rule is the
+//! HMM of [`hmm`] (≈ 98.8 %; README, segmentation).
 
 pub mod accuracy;
 pub mod evaluation;

@@ -14,7 +14,8 @@
 //!   before the truth switches again; a switch the detector never follows is *missed*. The
 //!   median delay counts misses as infinitely late, so it is finite only while fewer than half
 //!   the switches are missed. It is reported over all switches and over the switches into a
-//!   phase lasting at least [`LASTING_S`].
+//!   phase lasting at least [`LASTING_S`], each also per direction. A switch the detector had
+//!   anticipated (already showing the new label) has delay 0.
 
 use super::accuracy::{self, Score};
 use super::report::{self, FlightLabels};
@@ -52,8 +53,10 @@ pub fn label_positions(
 /// A switch of the ground truth and how the detector followed it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Switch {
-    /// Samples until the detector showed the new label; `None` if it did not before the truth
-    /// switched again (or the track ended).
+    /// The label the truth switched to.
+    pub to: Label,
+    /// Samples until the detector showed the new label (0 if it already did); `None` if it did
+    /// not before the truth switched again (or the track ended).
     pub delay: Option<usize>,
     /// Samples the truth stayed in the new label.
     pub run: usize,
@@ -79,6 +82,7 @@ pub fn switch_delays(truth: &[Phase], predicted: &[Label]) -> Vec<Switch> {
             let end = switches.get(k + 1).copied().unwrap_or(n);
             let want = ee(truth[i]);
             Switch {
+                to: want,
                 delay: (i..end).position(|j| predicted[j] == want),
                 run: end - i,
             }
@@ -111,10 +115,41 @@ pub struct OnlineEval {
     pub offline_agree: u64,
     /// Samples compared with the offline segmentation.
     pub offline_samples: u64,
-    /// Delay after every true switch, in seconds (`None` = missed), in flight order.
-    pub delays_s: Vec<Option<f64>>,
-    /// How long the truth stayed in the new phase after each switch, s.
-    pub runs_s: Vec<f64>,
+    /// Every true switch in flight order, with its delay and run in seconds.
+    pub switches: Vec<TimedSwitch>,
+}
+
+/// A [`Switch`] in seconds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimedSwitch {
+    /// The label the truth switched to.
+    pub to: Label,
+    /// Delay until the detector followed, s; `None` = missed.
+    pub delay_s: Option<f64>,
+    /// How long the truth stayed in the new label, s.
+    pub run_s: f64,
+}
+
+/// Which switches a statistic is over: into a phase lasting at least `min_run_s`, and into
+/// label `to` (or either).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Which {
+    /// Shortest run of the new phase, s.
+    pub min_run_s: f64,
+    /// Only switches to this label; `None` for both directions.
+    pub to: Option<Label>,
+}
+
+impl Which {
+    /// Every switch.
+    pub const ALL: Which = Which {
+        min_run_s: 0.0,
+        to: None,
+    };
+
+    fn admits(&self, s: &TimedSwitch) -> bool {
+        s.run_s >= self.min_run_s && self.to.is_none_or(|l| l == s.to)
+    }
 }
 
 impl OnlineEval {
@@ -131,10 +166,15 @@ impl OnlineEval {
         if let Some(truth) = truth {
             self.truth
                 .add(&accuracy::evaluate(truth, online, tolerance));
-            for sw in switch_delays(truth, online) {
-                self.delays_s.push(sw.delay.map(|s| s as f64 * dt));
-                self.runs_s.push(sw.run as f64 * dt);
-            }
+            self.switches.extend(
+                switch_delays(truth, online)
+                    .into_iter()
+                    .map(|sw| TimedSwitch {
+                        to: sw.to,
+                        delay_s: sw.delay.map(|s| s as f64 * dt),
+                        run_s: sw.run as f64 * dt,
+                    }),
+            );
         }
         if let Some(offline) = offline {
             let n = offline.len().min(online.len());
@@ -148,27 +188,26 @@ impl OnlineEval {
         (self.offline_samples > 0).then(|| self.offline_agree as f64 / self.offline_samples as f64)
     }
 
-    /// Median delay after a true switch into a phase that lasts at least `min_run_s`, s (+∞
-    /// when half or more of those are missed).
-    pub fn median_delay_s(&self, min_run_s: f64) -> Option<f64> {
-        median_delay(&self.lasting(min_run_s).collect::<Vec<_>>())
+    /// Median delay after the true switches `which` admits, s (+∞ when half or more of those
+    /// are missed); `None` without such switches.
+    pub fn median_delay_s(&self, which: Which) -> Option<f64> {
+        median_delay(&self.selected(which).map(|s| s.delay_s).collect::<Vec<_>>())
     }
 
-    /// Share of the true switches into a phase lasting at least `min_run_s` that the detector
-    /// never followed; `None` without such switches.
-    pub fn missed(&self, min_run_s: f64) -> Option<f64> {
-        let (n, missed) = self
-            .lasting(min_run_s)
-            .fold((0, 0), |(n, m), d| (n + 1, m + usize::from(d.is_none())));
+    /// Share of the true switches `which` admits that the detector never followed.
+    pub fn missed(&self, which: Which) -> Option<f64> {
+        let n = self.count(which);
+        let missed = self.selected(which).filter(|s| s.delay_s.is_none()).count();
         (n > 0).then(|| missed as f64 / n as f64)
     }
 
-    fn lasting(&self, min_run_s: f64) -> impl Iterator<Item = Option<f64>> + '_ {
-        self.delays_s
-            .iter()
-            .zip(&self.runs_s)
-            .filter(move |&(_, &r)| r >= min_run_s)
-            .map(|(&d, _)| d)
+    /// Number of true switches `which` admits.
+    pub fn count(&self, which: Which) -> usize {
+        self.selected(which).count()
+    }
+
+    fn selected(&self, which: Which) -> impl Iterator<Item = &TimedSwitch> + '_ {
+        self.switches.iter().filter(move |s| which.admits(s))
     }
 }
 
@@ -178,8 +217,8 @@ pub fn label_track(track: &Track, dt: f64, cfg: &DetectorConfig) -> Result<Vec<L
 }
 
 /// Labels every track online and compares with the ground truth (where the tracks have it)
-/// and with the offline segmentation (exact solver, `rule`), which also checks each track's
-/// sampling. Returns the labels (as [`FlightLabels`]; an online labelling has no objective,
+/// and with the offline segmentation by `rule` (the HMM, or the exact solver's optimum picked by
+/// `rule`), which also checks each track's sampling. Returns the labels (as [`FlightLabels`]; an online labelling has no objective,
 /// so its `score` is NaN) and the summary for `summary.json`.
 pub fn segment_tracks(
     tracks: &[Track],
@@ -208,7 +247,7 @@ pub fn segment_tracks(
             "switch_times": switch_indices.iter().map(|&i| track.t[i]).collect::<Vec<_>>(),
             "accuracy": one.truth.accuracy(),
             "offline_agreement": one.offline_agreement(),
-            "median_delay_s": one.median_delay_s(0.0).map(finite_or_null),
+            "median_delay_s": one.median_delay_s(Which::ALL).map(finite_or_null),
         }));
         let segmentation = Segmentation {
             k: switch_indices.len() + 1,
@@ -232,20 +271,18 @@ pub fn segment_tracks(
             "min_dwell_s": detector.min_dwell,
             "upwind": [detector.upwind.x, detector.upwind.y, detector.upwind.z],
         },
-        "offline_reference": { "solver": "exact", "select": rule.to_string(), "config": cfg },
+        "offline_reference": {
+            "method": if rule == Rule::Hmm { "hmm".to_string() } else { format!("exact solver, {rule}") },
+            "config": cfg,
+        },
         "flights": flights,
         "accuracy": eval.truth.accuracy(),
         "accuracy_samples": eval.truth.samples,
         "offline_agreement": eval.offline_agreement(),
-        "median_delay_s": eval.median_delay_s(0.0).map(finite_or_null),
-        "switches": eval.delays_s.len(),
-        "missed_switches": eval.missed(0.0),
-        "lasting_switches": {
-            "min_run_s": LASTING_S,
-            "count": eval.runs_s.iter().filter(|&&r| r >= LASTING_S).count(),
-            "median_delay_s": eval.median_delay_s(LASTING_S).map(finite_or_null),
-            "missed": eval.missed(LASTING_S),
-        },
+        "median_delay_s": eval.median_delay_s(Which::ALL).map(finite_or_null),
+        "switches": eval.count(Which::ALL),
+        "missed_switches": eval.missed(Which::ALL),
+        "delays": delay_table(&eval),
         "change_points": {
             "tolerance_s": cfg.tolerance_s,
             "precision": eval.truth.precision(),
@@ -255,7 +292,26 @@ pub fn segment_tracks(
     Ok((out, summary))
 }
 
-/// Shortest phase whose onset the summary's `lasting_switches` counts, s: a phase briefer
+/// Median delay, misses and count per direction, over all switches and the lasting ones.
+fn delay_table(eval: &OnlineEval) -> Value {
+    let row = |min_run_s: f64, to: Option<Label>| {
+        let w = Which { min_run_s, to };
+        json!({
+            "min_run_s": min_run_s,
+            "to": to.map_or("either", Label::as_str),
+            "count": eval.count(w),
+            "median_delay_s": eval.median_delay_s(w).map(finite_or_null),
+            "missed": eval.missed(w),
+        })
+    };
+    let rows: Vec<Value> = [0.0, LASTING_S]
+        .into_iter()
+        .flat_map(|r| [None, Some(Label::Exploit), Some(Label::Explore)].map(|to| row(r, to)))
+        .collect();
+    json!(rows)
+}
+
+/// Shortest phase whose onset the summary's `delays` table also counts separately, s: a phase briefer
 /// than the 0.2 s delay bar is over before a detector meeting the bar must have followed it
 /// (a one-tick odor hit gives a surge of two ticks that bounded acceleration cannot even show).
 pub const LASTING_S: f64 = 0.2;
@@ -277,18 +333,31 @@ mod tests {
         let truth = [W, W, X, X, X, E, E, X, X, X];
         let pred = [R, R, R, T, T, T, R, R, R, R];
         // 2→3: 1 sample; 5→6: 1; 7: never exploit again before the end → missed.
-        let sw = |delay, run| Switch { delay, run };
+        let sw = |to, delay, run| Switch { to, delay, run };
         assert_eq!(
             switch_delays(&truth, &pred),
-            vec![sw(Some(1), 3), sw(Some(1), 2), sw(None, 3)]
+            vec![sw(T, Some(1), 3), sw(R, Some(1), 2), sw(T, None, 3)]
         );
         let mut eval = OnlineEval::default();
         eval.add(Some(&truth), None, &pred, 0.5, 0);
-        assert_eq!(eval.median_delay_s(0.0), Some(0.5));
-        assert_eq!(eval.missed(0.0), Some(1.0 / 3.0));
+        assert_eq!(eval.median_delay_s(Which::ALL), Some(0.5));
+        assert_eq!(eval.missed(Which::ALL), Some(1.0 / 3.0));
         // Only the runs of ≥ 1.5 s (3 samples): one followed after 0.5 s, one missed.
-        assert_eq!(eval.median_delay_s(1.5), Some(f64::INFINITY));
-        assert_eq!(eval.missed(1.5), Some(0.5));
+        let lasting = Which {
+            min_run_s: 1.5,
+            to: None,
+        };
+        assert_eq!(eval.median_delay_s(lasting), Some(f64::INFINITY));
+        assert_eq!(eval.missed(lasting), Some(0.5));
+        // Only the switches to explore: the one at 5, followed after 0.5 s.
+        let to_explore = Which {
+            min_run_s: 0.0,
+            to: Some(R),
+        };
+        assert_eq!(
+            (eval.count(to_explore), eval.median_delay_s(to_explore)),
+            (1, Some(0.5))
+        );
         assert_eq!(median_delay(&[Some(1.0), Some(1.0), None]), Some(1.0));
         assert_eq!(median_delay(&[Some(1.0), None]), Some(f64::INFINITY));
         assert_eq!(
@@ -321,14 +390,14 @@ mod tests {
         eval.add(Some(&truth), Some(&labels), &labels, dt, 0);
         assert!(eval.truth.accuracy().unwrap() >= 0.9, "{:?}", eval.truth);
         // Two switches: the start (wait is absent here, so none at 0) and the one at 150.
-        assert_eq!(eval.delays_s.len(), 1);
+        assert_eq!(eval.count(Which::ALL), 1);
         assert!(
-            eval.median_delay_s(0.0).unwrap() <= 0.2,
+            eval.median_delay_s(Which::ALL).unwrap() <= 0.2,
             "{:?}",
-            eval.delays_s
+            eval.switches
         );
         assert_eq!(eval.offline_agreement(), Some(1.0));
-        assert_eq!(eval.missed(0.0), Some(0.0));
+        assert_eq!(eval.missed(Which::ALL), Some(0.0));
     }
 
     #[test]

@@ -151,3 +151,71 @@ pub fn summary_json(
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{Domain, stream};
+    use crate::segment::synthetic::SyntheticTrack;
+
+    fn tracks() -> Vec<Track> {
+        (0..6)
+            .map(|f| {
+                let phases = vec![
+                    (Label::Exploit, 1.0),
+                    (Label::Explore, 1.5),
+                    (Label::Exploit, 1.0),
+                ];
+                let shape = SyntheticTrack {
+                    dt: 0.02,
+                    speed: 0.3,
+                    cast_leg_s: 0.3,
+                    noise_m: 0.0005,
+                    phases,
+                };
+                let (pos, _) = shape.generate(&mut stream(4, Domain::Stats, f));
+                Track {
+                    flight: format!("f{f}"),
+                    condition: None,
+                    t: (0..pos.len()).map(|i| i as f64 * 0.02).collect(),
+                    pos,
+                    vel: None,
+                    phase: None,
+                    odor: None,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn results_do_not_depend_on_the_thread_count() {
+        let cfg = SegmentConfig {
+            ga: crate::segment::genetic::GaParams {
+                generations: 20,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let t = tracks();
+        let run = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| segment_tracks(&t, &cfg, Solver::Ga, Rule::Elbow, 8).unwrap())
+        };
+        assert_eq!(run(1), run(3));
+    }
+
+    #[test]
+    fn uneven_sampling_is_refused_with_the_flight_and_times() {
+        let mut t = tracks();
+        t[2].t[10] += 0.015;
+        let err =
+            segment_tracks(&t, &SegmentConfig::default(), Solver::Exact, Rule::Hmm, 0).unwrap_err();
+        assert!(
+            err.contains("flight `f2`") && err.contains("sample 10 to 11"),
+            "{err}"
+        );
+    }
+}

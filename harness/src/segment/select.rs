@@ -18,9 +18,10 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
 
-/// The default penalty `λ` of [`Rule::Penalty`]: the best pooled accuracy on 200 + 200 simulated
-/// flights (seed 1, default scenario, minimum segment 0.25 s; the `eval_segment` example).
-pub const DEFAULT_PENALTY: f64 = 0.5;
+/// The default penalty `λ` of [`Rule::Penalty`]: the best pooled accuracy on 1000 + 1000 simulated
+/// flights (seed 2, default scenario, minimum segment 0.25 s; the `eval_segment` example). The
+/// best value differs by condition (≈ 0.95 undisturbed, ≈ 0.5 disturbed): see the README.
+pub const DEFAULT_PENALTY: f64 = 0.9;
 
 /// A rule for choosing `k`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

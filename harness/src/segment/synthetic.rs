@@ -38,7 +38,7 @@ impl SyntheticTrack {
                     Label::Exploit => [-self.speed, 0.0, 0.0],
                     Label::Explore => {
                         // Start each cast mid-leg so the zigzag stays centred on the surge line.
-                        let side = if ((t + leg_ticks / 2) / leg_ticks) % 2 == 0 {
+                        let side = if ((t + leg_ticks / 2) / leg_ticks).is_multiple_of(2) {
                             1.0
                         } else {
                             -1.0

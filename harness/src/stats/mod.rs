@@ -21,11 +21,19 @@ impl Summary {
     pub fn of(values: &[f64]) -> Self {
         let n = values.len();
         if n == 0 {
-            return Self { n, mean: f64::NAN, std: f64::NAN };
+            return Self {
+                n,
+                mean: f64::NAN,
+                std: f64::NAN,
+            };
         }
         let mean = values.iter().sum::<f64>() / n as f64;
         let ss: f64 = values.iter().map(|v| (v - mean).powi(2)).sum();
-        let std = if n > 1 { (ss / (n - 1) as f64).sqrt() } else { 0.0 };
+        let std = if n > 1 {
+            (ss / (n - 1) as f64).sqrt()
+        } else {
+            0.0
+        };
         Self { n, mean, std }
     }
 }

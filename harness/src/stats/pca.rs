@@ -52,9 +52,16 @@ pub fn axis_shares(cov: &Matrix3<f64>) -> Option<AxisShares> {
         [v[0], v[1], v[2]]
     });
     let share = std::array::from_fn(|a| {
-        (0..3).map(|k| eigenvalues[k] * components[k][a].powi(2)).sum::<f64>() / total
+        (0..3)
+            .map(|k| eigenvalues[k] * components[k][a].powi(2))
+            .sum::<f64>()
+            / total
     });
-    Some(AxisShares { eigenvalues, components, share })
+    Some(AxisShares {
+        eigenvalues,
+        components,
+        share,
+    })
 }
 
 #[cfg(test)]
@@ -68,7 +75,11 @@ mod tests {
     #[test]
     fn exact_covariance_of_a_rotated_cross() {
         let h = std::f64::consts::FRAC_1_SQRT_2;
-        let axes = [([h, h, 0.0], 10f64), ([-h, h, 0.0], 5.0), ([0.0, 0.0, 1.0], 2.5)];
+        let axes = [
+            ([h, h, 0.0], 10f64),
+            ([-h, h, 0.0], 5.0),
+            ([0.0, 0.0, 1.0], 2.5),
+        ];
         let mut pts = Vec::new();
         for (e, u2) in axes {
             for s in [1.0, -1.0] {
@@ -83,7 +94,10 @@ mod tests {
             assert!((got - want).abs() < 1e-12);
         }
         let dot = s.components[0][0] * h + s.components[0][1] * h;
-        assert!((dot.abs() - 1.0).abs() < 1e-12, "first component along (1,1,0)/√2");
+        assert!(
+            (dot.abs() - 1.0).abs() < 1e-12,
+            "first component along (1,1,0)/√2"
+        );
         for (got, want) in s.share.iter().zip([3.0 / 7.0, 3.0 / 7.0, 1.0 / 7.0]) {
             assert!((got - want).abs() < 1e-12);
         }
