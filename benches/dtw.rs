@@ -1,5 +1,6 @@
 //! Banded 3D DTW, n = m = 1000 (issue 5 bar: band 100 ≤ 1 ms, full ≤ 5 ms).
 //! Compare with `python scripts/dtw_reference.py` (dtaidistance, C) on the same series.
+#![allow(missing_docs)] // criterion_group! generates an undocumented pub fn
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mothnav_harness::fit::dtw;

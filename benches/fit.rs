@@ -3,6 +3,7 @@
 //! The flight is a synthetic 20 s, 75 Hz zigzag from the release point to the source. The bench
 //! runs on a one-thread rayon pool ("one core"), once for the MothPy-3D configuration alone and
 //! once for all seven configurations (five simulated models).
+#![allow(missing_docs)] // criterion_group! generates an undocumented pub fn
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mothnav_harness::fit::configs::FitConfig;

@@ -11,6 +11,7 @@
 //! simulated second of one agent alone, in CPU time of this thread (from
 //! `/proc/thread-self/schedstat`, so that other processes on a busy machine do not count) and in
 //! wall time. Run: `cargo bench --bench plume_bar`.
+#![allow(missing_docs)] // criterion_group! generates an undocumented pub fn
 
 use mothnav_harness::condition::Condition;
 use mothnav_harness::plume::Plume;
@@ -90,10 +91,13 @@ fn time_agents(warm: &Plume, n: usize, steps: usize) -> (f64, f64) {
 }
 
 fn main() {
-    if std::env::args().any(|a| a == "--list") {
-        return; // `cargo test --benches` probes with --list; nothing to list.
-    }
     let scenario = scenario();
+    if !std::env::args().any(|a| a == "--bench") {
+        // Not under `cargo bench` (e.g. `cargo test --benches`): a short smoke run only.
+        let mut plume = Plume::new(&scenario, Condition::Undisturbed, 1, 0);
+        assert!(run(&mut plume, &mut agents(100), 10).is_finite());
+        return;
+    }
     let warm = Plume::new(&scenario, Condition::Undisturbed, 1, 0);
     let steps = (SECONDS / DT).round() as usize;
     let (cpu100, wall100) = time_agents(&warm, 100, steps);

@@ -1,5 +1,6 @@
 //! Segmentation benches: the exact solver and the genetic algorithm on n = 1500, z = 20, and the
 //! HMM's Viterbi decoding on the same track.
+#![allow(missing_docs)] // criterion_group! generates an undocumented pub fn
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mothnav_harness::rng::{Domain, stream};

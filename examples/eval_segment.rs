@@ -79,13 +79,13 @@ fn objective_gap(exact: &[FlightEval], ga: &[FlightEval]) -> String {
     let (mut ratio, mut equal, mut count, mut above) = (0.0, 0usize, 0usize, 0usize);
     for (e, g) in exact.iter().zip(ga) {
         for (pe, pg) in e.candidates.table.iter().zip(&g.candidates.table).skip(1) {
-            if let (Some(pe), Some(pg)) = (pe, pg) {
-                if pe.score > 0.0 {
-                    ratio += pg.score / pe.score;
-                    count += 1;
-                    equal += usize::from((pe.score - pg.score).abs() <= 1e-9 * pe.score);
-                    above += usize::from(pg.score > pe.score * (1.0 + 1e-12));
-                }
+            if let (Some(pe), Some(pg)) = (pe, pg)
+                && pe.score > 0.0
+            {
+                ratio += pg.score / pe.score;
+                count += 1;
+                equal += usize::from((pe.score - pg.score).abs() <= 1e-9 * pe.score);
+                above += usize::from(pg.score > pe.score * (1.0 + 1e-12));
             }
         }
     }

@@ -260,7 +260,10 @@ fn a_transform_moves_tracks_into_the_tunnel_frame() {
 /// (tests/data/heldout_truth.toml: benelli, twice the turbulence, its own acceleration bound and
 /// biased noisy sensor; made by scripts/make_heldout_tracks.sh), fitted with the modeller's full
 /// model (tests/data/fit_model.toml), the configuration closest to the truth — MothPy-3D with
-/// both bounded acceleration and noisy input — has the best mean MAE and mean R² of Table 1.
+/// both bounded acceleration and noisy input — has the best mean MAE of Table 1 (the paper's
+/// distance metric). Its R² is also usually the best, but the R² differences between the
+/// configurations are within one standard deviation over these 10 flights, so only the MAE
+/// ranking is asserted.
 #[test]
 fn the_fit_ranks_the_configuration_closest_to_the_truth_best() {
     use mothnav_harness::fit::configs::FitConfig;
@@ -281,17 +284,15 @@ fn the_fit_ranks_the_configuration_closest_to_the_truth_best() {
     };
     let fits = fit_flights(&measured, &base, &options, None).unwrap();
     let report = Report::new(&fits, &measured, base.dt);
-    let best_r2 = report
-        .table1
-        .iter()
-        .max_by(|a, b| a.r2.mean.total_cmp(&b.r2.mean))
-        .unwrap();
     let best_mae = report
         .table1
         .iter()
         .min_by(|a, b| a.mae.mean.total_cmp(&b.mae.mean))
         .unwrap();
-    let table = report.table1_markdown();
-    assert_eq!(best_r2.config, FitConfig::TABLE1[3], "{table}");
-    assert_eq!(best_mae.config, FitConfig::TABLE1[3], "{table}");
+    assert_eq!(
+        best_mae.config,
+        FitConfig::TABLE1[3],
+        "{}",
+        report.table1_markdown()
+    );
 }

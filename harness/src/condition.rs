@@ -39,7 +39,9 @@ impl FromStr for Condition {
         match s.trim() {
             "undisturbed" => Ok(Condition::Undisturbed),
             "disturbed" => Ok(Condition::Disturbed),
-            other => Err(format!("unknown condition `{other}` (expected `undisturbed` or `disturbed`)")),
+            other => Err(format!(
+                "unknown condition `{other}` (expected `undisturbed` or `disturbed`)"
+            )),
         }
     }
 }

@@ -17,9 +17,16 @@ pub struct Staged {
 impl Staged {
     /// Prepares `dir` (created if missing) for output.
     pub fn new(dir: &Path) -> io::Result<Self> {
-        fs::create_dir_all(dir)
-            .map_err(|e| io::Error::new(e.kind(), format!("cannot create output directory {}: {e}", dir.display())))?;
-        Ok(Self { dir: dir.to_path_buf(), pending: Vec::new() })
+        fs::create_dir_all(dir).map_err(|e| {
+            io::Error::new(
+                e.kind(),
+                format!("cannot create output directory {}: {e}", dir.display()),
+            )
+        })?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            pending: Vec::new(),
+        })
     }
 
     /// The output directory.
@@ -38,8 +45,12 @@ impl Staged {
             fs::create_dir_all(parent)?;
         }
         let tmp_path = tmp_name(&final_path);
-        let file = File::create(&tmp_path)
-            .map_err(|e| io::Error::new(e.kind(), format!("cannot create {}: {e}", tmp_path.display())))?;
+        let file = File::create(&tmp_path).map_err(|e| {
+            io::Error::new(
+                e.kind(),
+                format!("cannot create {}: {e}", tmp_path.display()),
+            )
+        })?;
         let mut w = BufWriter::new(file);
         let result = write(&mut w).and_then(|()| w.flush());
         if let Err(e) = result {
@@ -77,7 +88,10 @@ impl Drop for Staged {
 }
 
 fn tmp_name(path: &Path) -> PathBuf {
-    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    let mut name = path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
     name.push(".tmp");
     path.with_file_name(name)
 }

@@ -245,13 +245,24 @@ pub struct PuffIndex {
     cell_of: Vec<u32>,
     /// Next free slot of each cell while sorting (scratch).
     cursor: Vec<u32>,
-    /// Sorted columns: centre, peak concentration, `−1/(2r²)`, squared cut-off distance.
-    px: Vec<f64>,
-    py: Vec<f64>,
-    pz: Vec<f64>,
-    peak: Vec<f64>,
-    neg_inv_2r2: Vec<f64>,
-    cut_sq: Vec<f64>,
+    /// The puffs sorted by cell, with what a query needs of each.
+    sorted: Vec<IndexedPuff>,
+}
+
+/// One puff as a concentration query reads it: together in memory, so a query scanning a cell
+/// touches one contiguous run.
+#[derive(Clone, Copy, Debug, Default)]
+struct IndexedPuff {
+    /// Centre, m.
+    x: f64,
+    y: f64,
+    z: f64,
+    /// Squared cut-off distance `(CUTOFF_RADII·r)²`, m².
+    cut_sq: f64,
+    /// `−1/(2r²)`, 1/m².
+    neg_inv_2r2: f64,
+    /// Concentration at the centre, `M/(2πr²)^{3/2}`.
+    peak: f64,
 }
 
 impl PuffIndex {
@@ -270,12 +281,7 @@ impl PuffIndex {
             start: vec![0, 0],
             cell_of: Vec::new(),
             cursor: Vec::new(),
-            px: Vec::new(),
-            py: Vec::new(),
-            pz: Vec::new(),
-            peak: Vec::new(),
-            neg_inv_2r2: Vec::new(),
-            cut_sq: Vec::new(),
+            sorted: Vec::new(),
         }
     }
 
@@ -304,28 +310,20 @@ impl PuffIndex {
             *s = total;
         }
         self.cursor.clone_from(&self.start);
-        for col in [
-            &mut self.px,
-            &mut self.py,
-            &mut self.pz,
-            &mut self.peak,
-            &mut self.neg_inv_2r2,
-        ] {
-            col.resize(n, 0.0);
-        }
-        self.cut_sq.resize(n, 0.0);
-        for i in 0..n {
-            let c = self.cell_of[i] as usize;
-            let slot = self.cursor[c] as usize;
-            self.cursor[c] += 1;
+        self.sorted.resize(n, IndexedPuff::default());
+        for (i, &c) in self.cell_of.iter().enumerate() {
+            let slot = &mut self.cursor[c as usize];
             let r2 = puffs.r2[i];
             let variance = 2.0 * PI * r2;
-            self.px[slot] = puffs.x[i];
-            self.py[slot] = puffs.y[i];
-            self.pz[slot] = puffs.z[i];
-            self.peak[slot] = mass / (variance * variance.sqrt());
-            self.neg_inv_2r2[slot] = -0.5 / r2;
-            self.cut_sq[slot] = CUTOFF_RADII * CUTOFF_RADII * r2;
+            self.sorted[*slot as usize] = IndexedPuff {
+                x: puffs.x[i],
+                y: puffs.y[i],
+                z: puffs.z[i],
+                cut_sq: CUTOFF_RADII * CUTOFF_RADII * r2,
+                neg_inv_2r2: -0.5 / r2,
+                peak: mass / (variance * variance.sqrt()),
+            };
+            *slot += 1;
         }
     }
 
@@ -371,11 +369,11 @@ impl PuffIndex {
                     self.start[row + i0] as usize,
                     self.start[row + i1 + 1] as usize,
                 );
-                for s in from..to {
-                    let (dx, dy, dz) = (p[0] - self.px[s], p[1] - self.py[s], p[2] - self.pz[s]);
+                for q in &self.sorted[from..to] {
+                    let (dx, dy, dz) = (p[0] - q.x, p[1] - q.y, p[2] - q.z);
                     let d2 = dx * dx + dy * dy + dz * dz;
-                    if d2 < self.cut_sq[s] {
-                        sum += self.peak[s] * (d2 * self.neg_inv_2r2[s]).exp();
+                    if d2 < q.cut_sq {
+                        sum += q.peak * (d2 * q.neg_inv_2r2).exp();
                     }
                 }
             }

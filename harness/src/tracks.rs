@@ -348,17 +348,17 @@ pub fn parse_tracks_csv(
                     ),
                 ));
             }
-            if let Some(max_gap) = options.max_gap_s {
-                if t - prev > max_gap {
-                    return Err(err(
-                        Some(line),
-                        Some("t"),
-                        format!(
-                            "gap of {:.4} s in flight `{flight}` exceeds the allowed {max_gap} s",
-                            t - prev
-                        ),
-                    ));
-                }
+            if let Some(max_gap) = options.max_gap_s
+                && t - prev > max_gap
+            {
+                return Err(err(
+                    Some(line),
+                    Some("t"),
+                    format!(
+                        "gap of {:.4} s in flight `{flight}` exceeds the allowed {max_gap} s",
+                        t - prev
+                    ),
+                ));
             }
         }
         track.t.push(t);

@@ -154,7 +154,7 @@ pub struct WindField {
     dt: f64,
     /// Velocity at every node (halo included), x fastest.
     field: Vec<[f64; 3]>,
-    /// Scratch buffer for the next interior values.
+    /// The next interior values; trades places with `field` after each step (its halo is stale).
     next: Vec<[f64; 3]>,
     /// Corner noise, corner index `bx + 2·by + 4·bz`, m/s.
     corner_noise: [[f64; 3]; 8],
@@ -162,8 +162,9 @@ pub struct WindField {
     noise_decay: f64,
     /// OU innovation std per step, `σ·√(1 − decay²)`.
     noise_kick: f64,
-    /// Every halo face node that an interior stencil reads, with its 8 trilinear corner weights.
-    faces: Vec<(usize, [f64; 8])>,
+    /// Every halo face node that an interior stencil reads, with the 4 corners of its face and
+    /// their bilinear weights (the other 4 of the 8 trilinear weights are exactly zero there).
+    faces: Vec<(usize, [(usize, f64); 4])>,
     rng: Rng,
 }
 
@@ -213,9 +214,14 @@ impl WindField {
     }
 
     /// Velocity at `p` (trilinear between nodes; `p` is clamped into the tunnel), m/s.
+    ///
+    /// Evaluated as seven nested linear interpolations (four along x, two along y, one along z)
+    /// rather than a weighted sum of eight corners: fewer operations and a shallow dependency
+    /// chain, which matters because every puff asks for its wind every step.
     #[inline]
     pub fn velocity_at(&self, p: [f64; 3]) -> [f64; 3] {
-        let stride = [1, self.full[0], self.full[0] * self.full[1]];
+        let (sy, sz) = (self.full[0], self.full[0] * self.full[1]);
+        let stride = [1, sy, sz];
         let mut base = 0;
         let mut t = [0.0; 3];
         for a in 0..3 {
@@ -225,36 +231,24 @@ impl WindField {
             t[a] = f - i as f64;
             base += (i + 1) * stride[a];
         }
-        let (sx, sy, sz) = (stride[0], stride[1], stride[2]);
-        let corners = [0, sx, sy, sy + sx, sz, sz + sx, sz + sy, sz + sy + sx];
-        let ([tx, ty, tz], [ux, uy, uz]) = (t, t.map(|t| 1.0 - t));
-        let (yz00, yz10, yz01, yz11) = (uy * uz, ty * uz, uy * tz, ty * tz);
-        let weights = [
-            ux * yz00,
-            tx * yz00,
-            ux * yz10,
-            tx * yz10,
-            ux * yz01,
-            tx * yz01,
-            ux * yz11,
-            tx * yz11,
-        ];
-        let mut v = [0.0; 3];
-        for (offset, w) in corners.iter().zip(weights) {
-            let node = self.field[base + offset];
-            v[0] += w * node[0];
-            v[1] += w * node[1];
-            v[2] += w * node[2];
-        }
-        v
+        let f = &self.field;
+        let along_x = |i: usize| lerp(f[i], f[i + 1], t[0]);
+        let (x00, x10, x01, x11) = (
+            along_x(base),
+            along_x(base + sy),
+            along_x(base + sz),
+            along_x(base + sz + sy),
+        );
+        lerp(lerp(x00, x10, t[1]), lerp(x01, x11, t[1]), t[2])
     }
 
     /// Sets every face node read by the interior stencil to the mean plus interpolated noise.
     fn apply_boundary(&mut self) {
         let q = &self.corner_noise;
-        for (idx, w) in &self.faces {
+        for (idx, corners) in &self.faces {
             let mut v = self.mean;
-            for (w, q) in w.iter().zip(q) {
+            for &(corner, w) in corners {
+                let q = q[corner];
                 v[0] += w * q[0];
                 v[1] += w * q[1];
                 v[2] += w * q[2];
@@ -299,18 +293,22 @@ impl WindField {
                 }
             }
         }
-        for kz in 1..=nz {
-            for jy in 1..=ny {
-                let row = kz * sz + jy * sy;
-                self.field[row + 1..=row + nx].copy_from_slice(&self.next[row + 1..=row + nx]);
-            }
-        }
+        // Only interior nodes are read before `apply_boundary` rewrites the faces, so the
+        // buffers can simply trade places.
+        std::mem::swap(&mut self.field, &mut self.next);
     }
 }
 
+/// `a + t·(b − a)` per component.
+#[inline]
+fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
+    std::array::from_fn(|c| a[c] + t * (b[c] - a[c]))
+}
+
 /// The halo face nodes adjacent to the interior (edges and corners of the halo are never read)
-/// with the trilinear weights of the 8 halo-box corners at each.
-fn face_weights(full: [usize; 3]) -> Vec<(usize, [f64; 8])> {
+/// with the trilinear weights of the halo-box corners at each, keeping the 4 corners of the node's
+/// face (the weights of the opposite face's corners are exactly zero).
+fn face_weights(full: [usize; 3]) -> Vec<(usize, [(usize, f64); 4])> {
     let [fx, fy, fz] = full;
     let mut faces = Vec::new();
     for k in 0..fz {
@@ -330,7 +328,7 @@ fn face_weights(full: [usize; 3]) -> Vec<(usize, [f64; 8])> {
                     s[1] / (fy - 1) as f64,
                     s[2] / (fz - 1) as f64,
                 ];
-                let w = std::array::from_fn(|corner| {
+                let weight = |corner: usize| -> f64 {
                     (0..3)
                         .map(|a| {
                             if corner >> a & 1 == 1 {
@@ -340,8 +338,14 @@ fn face_weights(full: [usize; 3]) -> Vec<(usize, [f64; 8])> {
                             }
                         })
                         .product()
+                };
+                let mut nonzero = (0..8).map(|c| (c, weight(c))).filter(|&(_, w)| w != 0.0);
+                let corners = std::array::from_fn(|_| {
+                    nonzero
+                        .next()
+                        .expect("a face node has 4 corners of nonzero weight")
                 });
-                faces.push(((k * fy + j) * fx + i, w));
+                faces.push(((k * fy + j) * fx + i, corners));
             }
         }
     }

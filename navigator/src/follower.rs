@@ -2,6 +2,7 @@
 //! as a set-point shaper between the navigator and the motor controller.
 
 use crate::config::{ConfigError, check_dt};
+use crate::unit::recip_sqrt_at_most;
 use crate::{Scalar, Vec3};
 
 /// Moves an actual velocity toward a desired one by at most `a_max·dt` per tick.
@@ -9,6 +10,8 @@ use crate::{Scalar, Vec3};
 pub struct Follower<S> {
     /// Largest velocity change per tick, m/s (`a_max·dt`; may be infinite).
     max_dv: S,
+    /// `max_dv²`, so that a reachable target costs no square root.
+    max_dv_sq: S,
     /// Current actual velocity, m/s.
     velocity: Vec3<S>,
 }
@@ -24,8 +27,10 @@ impl<S: Scalar> Follower<S> {
                 reason: "must be > 0 m/s^2 (or infinite)",
             });
         }
+        let max_dv = S::from_f32(a_max * dt);
         Ok(Self {
-            max_dv: S::from_f32(a_max * dt),
+            max_dv,
+            max_dv_sq: max_dv * max_dv,
             velocity: Vec3::ZERO,
         })
     }
@@ -38,16 +43,10 @@ impl<S: Scalar> Follower<S> {
         if !q.is_finite() {
             return self.velocity;
         }
-        let n = q.sqrt();
-        // One Newton step of sqrt(q): never below the true |dv| (AM-GM), whatever the error of
-        // the sqrt backend, so the step below is never longer than `max_dv`.
-        let len = if n > S::ZERO {
-            (n + q / n) * S::from_f32(0.5)
-        } else {
-            n
-        };
-        self.velocity = if len > self.max_dv {
-            self.velocity + dv.scale(self.max_dv / len)
+        // Compare squares first: a reachable target needs no root. Otherwise one reciprocal
+        // square root, never above 1/|dv|, so the step is never longer than `max_dv`.
+        self.velocity = if q > self.max_dv_sq {
+            self.velocity + dv.scale(self.max_dv * recip_sqrt_at_most(q))
         } else {
             desired
         };

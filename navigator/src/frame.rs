@@ -27,13 +27,10 @@ impl<S: Scalar> WindFrame<S> {
     /// Takes a new wind reading; zero, tiny, non-finite or overflowing readings leave the frame
     /// unchanged. Overflow: `|w|²` infinite in `f32`, or saturated at the type's maximum in
     /// fixed point (winds above ~181 m/s in Q16.16), which would give a direction longer
-    /// than 1; both fail `|w|² < MAX`.
+    /// than 1; [`Vec3::normalized`] rejects both.
     #[inline]
     pub fn update(&mut self, wind: Vec3<S>) {
-        let against = -wind;
-        if against.norm_sq() < S::from_f32(f32::MAX)
-            && let Some(u) = against.normalized()
-        {
+        if let Some(u) = (-wind).normalized() {
             self.upwind = repair(u);
         }
     }

@@ -3,7 +3,6 @@
 use crate::config::{ConfigError, NavigatorConfig};
 use crate::frame::WindFrame;
 use crate::plan::{CastPlan, Plan, Rot, Schedule, SurgePlan, WaitPlan};
-use crate::trig::cos_sin;
 use crate::unit::{at_most_unit, toward_unit};
 use crate::{Command, Phase, Scalar, Sense, Vec3};
 use rand_core::RngCore;
@@ -45,9 +44,26 @@ fn scaled_ticks(n: u32, factor: f32) -> u32 {
     ((n as f32 * factor + 0.5) as u32).max(1)
 }
 
+/// A uniformly random horizontal unit vector `(x, y)`, without trigonometry: a point uniform in
+/// the square `[−1, 1)²` is kept when it lies in the unit disc (away from the centre, where its
+/// direction would be poorly resolved) and normalised. A try succeeds with probability
+/// `π/4 − 10⁻⁴π ≈ 0.785`; all 16 fail with probability `≈ 2·10⁻¹¹`, and then it is `(1, 0)`.
+fn random_heading<R: RngCore>(rng: &mut R) -> (f32, f32) {
+    let coordinate = |rng: &mut R| rng.next_u32() as i32 as f32 * (1.0 / 2_147_483_648.0);
+    for _ in 0..16 {
+        let (x, y) = (coordinate(rng), coordinate(rng));
+        let q = x * x + y * y;
+        if q > 1e-4 && q <= 1.0 {
+            let k = 1.0 / Scalar::sqrt(q);
+            return (x * k, y * k);
+        }
+    }
+    (1.0, 0.0)
+}
+
 impl<S: Scalar, R: RngCore> Navigator<S, R> {
     /// Validates `config` for the control period `dt` (s) and builds a navigator in the `Wait`
-    /// phase. Two random draws pick the initial cast side and random-walk heading.
+    /// phase. Random draws pick the initial cast side and random-walk heading.
     pub fn new(config: &NavigatorConfig, dt: f32, mut rng: R) -> Result<Self, ConfigError> {
         let plan = Plan::new(config, dt)?;
         let side = if rng.next_u32() & 1 == 0 {
@@ -55,8 +71,7 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
         } else {
             -S::ONE
         };
-        let angle = rng.next_u32() as f32 * (core::f32::consts::TAU / 4_294_967_296.0);
-        let (c, s) = cos_sin(angle);
+        let (c, s) = random_heading(&mut rng);
         let first_leg = match plan.cast {
             CastPlan::Legs { base, .. } => base,
             CastPlan::Hover | CastPlan::Crosswind => 1,
@@ -241,5 +256,56 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
                 self.heading
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use rand_core::SeedableRng;
+    use rand_xoshiro::Xoshiro128PlusPlus;
+
+    /// Unit length (checked in `f64`), no preferred direction: the mean of `(cos, sin)` is 0
+    /// within 4.5 standard errors (`√(1/2n)`) and each octant gets `n/8` within 4.5 binomial
+    /// standard deviations.
+    #[test]
+    fn random_heading_is_a_uniform_unit_vector() {
+        let mut rng = Xoshiro128PlusPlus::seed_from_u64(3);
+        let n = 8000;
+        let (mut sx, mut sy, mut octants) = (0.0f64, 0.0f64, [0usize; 8]);
+        for _ in 0..n {
+            let (x, y) = random_heading(&mut rng);
+            let (x, y) = (f64::from(x), f64::from(y));
+            assert!(((x * x + y * y).sqrt() - 1.0).abs() < 1e-6, "({x}, {y})");
+            sx += x;
+            sy += y;
+            let octant = (y.atan2(x) + core::f64::consts::PI) / core::f64::consts::FRAC_PI_4;
+            octants[(octant as usize).min(7)] += 1;
+        }
+        let se = (0.5 / n as f64).sqrt();
+        assert!((sx / n as f64).abs() < 4.5 * se && (sy / n as f64).abs() < 4.5 * se);
+        let sd = (n as f64 * (1.0 / 8.0) * (7.0 / 8.0)).sqrt();
+        for k in octants {
+            assert!((k as f64 - n as f64 / 8.0).abs() < 4.5 * sd, "{octants:?}");
+        }
+    }
+
+    /// A generator stuck at 0 never lands in the disc's rim: the fixed fallback.
+    #[test]
+    fn random_heading_falls_back_to_x() {
+        struct Zero;
+        impl RngCore for Zero {
+            fn next_u32(&mut self) -> u32 {
+                0
+            }
+            fn next_u64(&mut self) -> u64 {
+                0
+            }
+            fn fill_bytes(&mut self, dst: &mut [u8]) {
+                dst.fill(0);
+            }
+        }
+        assert_eq!(random_heading(&mut Zero), (1.0, 0.0));
     }
 }

@@ -37,3 +37,16 @@ const APPROXIMATE_SQRT: bool = !cfg!(feature = "libm");
 pub(crate) fn repair<S: Scalar>(v: Vec3<S>) -> Vec3<S> {
     if APPROXIMATE_SQRT { toward_unit(v) } else { v }
 }
+
+/// `1/√q` for `q > 0`, never above the exact value where the `sqrt` backend is approximate: one
+/// Newton step `y·(3 − q·y²)/2` takes a relative error `ε` to `−ε²(3 + ε)/2 ≤ 0`. With `libm`
+/// (correctly rounded root) and in fixed point (error below 2⁻²⁰) the root is used as it is.
+#[inline]
+pub(crate) fn recip_sqrt_at_most<S: Scalar>(q: S) -> S {
+    let y = q.recip_sqrt();
+    if APPROXIMATE_SQRT {
+        y * (S::from_f32(1.5) - S::from_f32(0.5) * q * y * y)
+    } else {
+        y
+    }
+}

@@ -66,15 +66,17 @@ impl<S: Scalar> Vec3<S> {
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
     }
-    /// The unit vector along `self`, or `None` when `self` is zero, tiny or not finite.
+    /// The unit vector along `self`, or `None` when `self` is zero, tiny, not finite or too
+    /// long to measure.
+    ///
+    /// One test on the squared norm `q` covers every case: `1e-12 < q < MAX` fails for NaN
+    /// (every comparison is false), for infinities and `f32` overflow (`q = ∞`) and for a
+    /// saturated fixed-point `q` (`= MAX`, whose direction would come out longer than 1).
+    /// `|v| > 1e-6 ⇔ q > 1e-12`; one reciprocal square root instead of a root and a divide.
     #[inline]
     pub fn normalized(self) -> Option<Self> {
-        if !self.is_finite() {
-            return None;
-        }
-        // |v| > 1e-6 ⇔ |v|² > 1e-12; one reciprocal square root instead of a root and a divide.
         let q = self.norm_sq();
-        if q > S::from_f32(1e-12) && q.is_finite() {
+        if q > S::from_f32(1e-12) && q < S::from_f32(f32::MAX) {
             Some(self.scale(q.recip_sqrt()))
         } else {
             None

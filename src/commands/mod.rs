@@ -1,9 +1,9 @@
 //! One module per subcommand.
 
+pub mod compete;
 pub mod eer;
 pub mod fit;
 pub mod segment;
-pub mod compete;
 pub mod simulate;
 pub mod study;
 
