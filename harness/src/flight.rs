@@ -44,8 +44,9 @@ pub struct FlightConfig {
     pub time_limit: f64,
     /// How many flights share one plume realisation (1 = each flight has its own plume).
     pub flights_per_plume: usize,
-    /// Confine the flight to the release height (MothPy's 2D model): the vertical components of
-    /// the sensed wind and of the commanded velocity are zeroed.
+    /// Confine the flight to the release height (MothPy's 2D model): the navigator casts with no
+    /// vertical component, and the vertical components of the sensed wind and of the commanded
+    /// velocity are zeroed.
     pub planar: bool,
 }
 
@@ -192,7 +193,11 @@ impl Flight {
         index: usize,
     ) -> Result<Self, ScenarioError> {
         let cfg = &scenario.flight;
-        let nav_cfg = cfg.navigator_config();
+        let mut nav_cfg = cfg.navigator_config();
+        if cfg.planar {
+            // Cast in the horizontal plane at full speed rather than losing the vertical part.
+            nav_cfg.vertical_ratio = 0.0;
+        }
         let dt = scenario.dt;
         let invalid = |e: mothnav_navigator::ConfigError| ScenarioError::Invalid {
             key: format!("flight.navigator.{}", e.parameter),

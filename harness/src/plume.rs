@@ -73,9 +73,14 @@ impl Plume {
     /// Advances the plume by one time step.
     pub fn step(&mut self) {
         let t = self.time();
-        let (wind, wake) = (&self.wind, self.wake.as_ref());
-        self.puffs
-            .step(t, &self.tunnel, |p| local_wind(wind, wake, p));
+        let wind = &self.wind;
+        // Without a wake the closure is the bare interpolation, inlined into the puff loop.
+        match self.wake.as_ref() {
+            None => self.puffs.step(t, &self.tunnel, |p| wind.velocity_at(p)),
+            Some(w) => self
+                .puffs
+                .step(t, &self.tunnel, |p| local_wind(wind, Some(w), p)),
+        }
         self.wind.step();
         self.tick += 1;
         let t = self.time();
@@ -91,6 +96,7 @@ impl Plume {
     }
 
     /// Local wind at `p` (mean + meander + wake), m/s; zero inside the cylinder.
+    #[inline]
     pub fn wind_at(&self, p: [f64; 3]) -> [f64; 3] {
         local_wind(&self.wind, self.wake.as_ref(), p)
     }
@@ -147,6 +153,7 @@ impl Plume {
 }
 
 /// Mean + meander wind plus the wake's perturbation, zero inside the cylinder.
+#[inline]
 fn local_wind(wind: &WindField, wake: Option<&Wake>, p: [f64; 3]) -> [f64; 3] {
     let base = wind.velocity_at(p);
     match wake {

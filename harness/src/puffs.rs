@@ -107,6 +107,46 @@ pub fn puff_concentration(mass: f64, r2: f64, d2: f64) -> f64 {
     mass / (variance * variance.sqrt()) * (-d2 / (2.0 * r2)).exp()
 }
 
+/// `e^x` for the exponents a query meets inside the cut-off, `x ∈ [−CUTOFF_RADII²/2, 0]`, to within
+/// a few units in the last place; arguments below `−13` give `e^{−13}` (the query masks them).
+///
+/// Inlined and branch-free, unlike the libm call: Cody–Waite reduction `x = k·ln 2 + r` with
+/// `|r| ≤ ½ ln 2`, the Taylor series of `e^r` to degree 13 (truncation `< 10⁻¹⁷`), and `2^k` set
+/// in the exponent bits.
+#[inline(always)]
+fn exp_within_cutoff(x: f64) -> f64 {
+    const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    /// Adding and subtracting 1.5·2⁵² rounds a small float to the nearest integer.
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    /// `1/n!` from `n = 13` down to `n = 0`, the Taylor coefficients in Horner order.
+    const INV_FACTORIALS: [f64; 14] = [
+        1.605_904_383_682_161_3e-10,
+        2.087_675_698_786_81e-9,
+        2.505_210_838_544_172e-8,
+        2.755_731_922_398_589e-7,
+        2.755_731_922_398_589_3e-6,
+        2.480_158_730_158_73e-5,
+        1.984_126_984_126_984e-4,
+        1.388_888_888_888_889e-3,
+        8.333_333_333_333_333e-3,
+        4.166_666_666_666_666_4e-2,
+        1.666_666_666_666_666_6e-1,
+        0.5,
+        1.0,
+        1.0,
+    ];
+    let x = x.max(-13.0);
+    let k = (x * std::f64::consts::LOG2_E + ROUND) - ROUND;
+    let r = (x - k * LN2_HI) - k * LN2_LO;
+    let mut poly = 0.0;
+    for c in INV_FACTORIALS {
+        poly = poly * r + c;
+    }
+    // k ∈ [−19, 0]: a normal power of two.
+    poly * f64::from_bits(((k as i64 + 1023) as u64) << 52)
+}
+
 /// The puffs of one plume realisation, stored as columns.
 #[derive(Clone, Debug)]
 pub struct Puffs {
@@ -125,6 +165,8 @@ pub struct Puffs {
     pulse_duty: f64,
     max_puffs: usize,
     rng: Rng,
+    /// The step's standard normal draws (scratch, kept to reuse its allocation).
+    normals: Vec<f64>,
 }
 
 impl Puffs {
@@ -149,6 +191,7 @@ impl Puffs {
             pulse_duty: cfg.pulse_duty,
             max_puffs: cfg.max_puffs,
             rng,
+            normals: Vec::new(),
         }
     }
 
@@ -199,24 +242,36 @@ impl Puffs {
     pub fn step(&mut self, t: f64, tunnel: &TunnelConfig, wind: impl Fn([f64; 3]) -> [f64; 3]) {
         self.release(t);
         let (dt, std, growth) = (self.dt, self.step_std, self.growth * self.dt);
+        // The random-walk steps first, in puff order (x, y, z of puff 0, then of puff 1, …), so
+        // that the loop below makes no calls and keeps its state in registers.
+        let rng = &mut self.rng;
+        self.normals.clear();
+        self.normals
+            .extend((0..3 * self.x.len()).map(|_| rng.sample::<f64, _>(StandardNormal)));
+        let columns = self.x.iter_mut().zip(&mut self.y).zip(&mut self.z);
+        for (((x, y), z), xi) in columns.zip(self.normals.chunks_exact(3)) {
+            let w = wind([*x, *y, *z]);
+            *x = *x + w[0] * dt + std * xi[0];
+            *y = *y + w[1] * dt + std * xi[1];
+            *z = *z + w[2] * dt + std * xi[2];
+        }
+        for r2 in &mut self.r2 {
+            *r2 += growth;
+        }
+        self.drop_outside(tunnel);
+    }
+
+    /// Removes the puffs outside `tunnel`, keeping the others in order.
+    fn drop_outside(&mut self, tunnel: &TunnelConfig) {
         let mut kept = 0;
         for i in 0..self.len() {
-            let w = wind([self.x[i], self.y[i], self.z[i]]);
-            let xi: [f64; 3] = [
-                self.rng.sample(StandardNormal),
-                self.rng.sample(StandardNormal),
-                self.rng.sample(StandardNormal),
-            ];
-            let p = [
-                self.x[i] + w[0] * dt + std * xi[0],
-                self.y[i] + w[1] * dt + std * xi[1],
-                self.z[i] + w[2] * dt + std * xi[2],
-            ];
-            if tunnel.contains(p) {
-                self.x[kept] = p[0];
-                self.y[kept] = p[1];
-                self.z[kept] = p[2];
-                self.r2[kept] = self.r2[i] + growth;
+            if tunnel.contains(self.position(i)) {
+                if kept != i {
+                    self.x[kept] = self.x[i];
+                    self.y[kept] = self.y[i];
+                    self.z[kept] = self.z[i];
+                    self.r2[kept] = self.r2[i];
+                }
                 kept += 1;
             }
         }
@@ -369,12 +424,14 @@ impl PuffIndex {
                     self.start[row + i0] as usize,
                     self.start[row + i1 + 1] as usize,
                 );
+                // Branch-free: every candidate's term is computed, those beyond their cut-off
+                // masked to zero (whether a candidate is within reach is a coin toss the branch
+                // predictor loses).
                 for q in &self.sorted[from..to] {
                     let (dx, dy, dz) = (p[0] - q.x, p[1] - q.y, p[2] - q.z);
                     let d2 = dx * dx + dy * dy + dz * dz;
-                    if d2 < q.cut_sq {
-                        sum += q.peak * (d2 * q.neg_inv_2r2).exp();
-                    }
+                    let term = q.peak * exp_within_cutoff(d2 * q.neg_inv_2r2);
+                    sum += if d2 < q.cut_sq { term } else { 0.0 };
                 }
             }
         }
@@ -428,6 +485,19 @@ mod tests {
             mean,
             v.map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0),
         )
+    }
+
+    #[test]
+    fn the_inlined_exp_matches_libm_over_the_cutoff_range() {
+        let mut worst: f64 = 0.0;
+        for i in 0..=100_000 {
+            let x = -13.0 * i as f64 / 100_000.0;
+            let (fast, exact) = (exp_within_cutoff(x), x.exp());
+            worst = worst.max((fast / exact - 1.0).abs());
+        }
+        assert!(worst < 4.0 * f64::EPSILON, "relative error {worst}");
+        assert_eq!(exp_within_cutoff(0.0), 1.0);
+        assert_eq!(exp_within_cutoff(-1e9), exp_within_cutoff(-13.0));
     }
 
     #[test]

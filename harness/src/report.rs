@@ -176,7 +176,7 @@ pub fn eer_markdown(a: &EerAnalysis) -> String {
     let cfg = &a.config;
     let _ = writeln!(
         s,
-        "**Definition.** {}, up to {} m. A flight's mean EER is the mean of its EER(d) over the centres it reaches; near/far: centres below / at or beyond {} m.\n",
+        "**Definition.** {}, up to {} m, over the flights that reached the source (the paper's measured flights are all successful). A flight's mean EER is the mean of its EER(d) over the centres it reaches; near/far: centres below / at or beyond {} m.\n",
         crate::eer::definition(cfg),
         cfg.max_distance_m,
         cfg.near_m

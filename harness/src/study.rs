@@ -220,6 +220,10 @@ pub fn run(cfg: &StudyConfig, bar: BarFactory<'_>) -> Result<StudyResults, Study
         let records = runner::simulate(&cfg.scenario, condition, cfg.flights, cfg.seed, Some(&b))?;
         b.finish_and_clear();
         outcomes.push(outcome_counts(condition, &records));
+        let reached: Vec<bool> = records
+            .iter()
+            .map(|r| r.outcome == Outcome::Source)
+            .collect();
         let tracks: Vec<Track> = records
             .into_iter()
             .map(|r| Track {
@@ -242,7 +246,14 @@ pub fn run(cfg: &StudyConfig, bar: BarFactory<'_>) -> Result<StudyResults, Study
         if let (Some(t), Some(l)) = (tracks.first(), labels.first()) {
             examples.extend(example_figures(t, l, condition, &cfg.scenario));
         }
-        for (t, l) in tracks.iter().zip(&labels) {
+        // EER, like the paper's, is over successful flights only: its 57 measured flights all
+        // reached the female, and a flight that casts until the time limit is another behaviour.
+        for ((t, l), _) in tracks
+            .iter()
+            .zip(&labels)
+            .zip(&reached)
+            .filter(|(_, reached)| **reached)
+        {
             let predicted = l
                 .segmentation
                 .labels
@@ -427,21 +438,21 @@ fn segmentation_score(
 }
 
 /// The held-out flights: per condition, the first `measured_flights` flights of the held-out
-/// configuration that reach the source (the paper's measured flights are successful ones), or
-/// all simulated ones if too few succeed.
+/// configuration that reach the source (the paper's measured flights are all successful ones).
+/// Four times as many are simulated; only if none of them succeeds are failures used.
 fn held_out_flights(cfg: &StudyConfig, bar: BarFactory<'_>) -> Result<Vec<Track>, StudyError> {
     let scenario = held_out_scenario(&cfg.scenario);
     let seed = cfg.seed.wrapping_add(1);
     let mut out = Vec::new();
     for condition in Condition::ALL {
-        let n = 2 * cfg.measured_flights;
+        let n = 4 * cfg.measured_flights;
         let b = bar(&format!("held-out flights {condition}"), n as u64);
         let records = runner::simulate(&scenario, condition, n, seed, Some(&b))?;
         b.finish_and_clear();
-        let (mut good, rest): (Vec<FlightRecord>, Vec<FlightRecord>) = records
+        let (good, rest): (Vec<FlightRecord>, Vec<FlightRecord>) = records
             .into_iter()
             .partition(|r| r.outcome == Outcome::Source);
-        good.extend(rest);
+        let good = if good.is_empty() { rest } else { good };
         out.extend(good.into_iter().take(cfg.measured_flights).map(|r| Track {
             flight: format!("{condition}-{}", r.track.flight),
             condition: Some(condition),
@@ -453,7 +464,7 @@ fn held_out_flights(cfg: &StudyConfig, bar: BarFactory<'_>) -> Result<Vec<Track>
 
 fn held_out_description(cfg: &StudyConfig) -> String {
     format!(
-        "{} held-out flights per condition simulated with a configuration the fit does not know (acceleration bound 2.5 m/s², 1.5× sensor noise; seed {}), successful ones first",
+        "{} held-out flights per condition simulated with a configuration the fit does not know (acceleration bound 2.5 m/s², 1.5× sensor noise; seed {}), successful ones only",
         cfg.measured_flights,
         cfg.seed.wrapping_add(1)
     )

@@ -218,7 +218,7 @@ impl WindField {
     /// Evaluated as seven nested linear interpolations (four along x, two along y, one along z)
     /// rather than a weighted sum of eight corners: fewer operations and a shallow dependency
     /// chain, which matters because every puff asks for its wind every step.
-    #[inline]
+    #[inline(always)]
     pub fn velocity_at(&self, p: [f64; 3]) -> [f64; 3] {
         let (sy, sz) = (self.full[0], self.full[0] * self.full[1]);
         let stride = [1, sy, sz];

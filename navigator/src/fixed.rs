@@ -175,13 +175,16 @@ fn mul_q16(a: i32, b: i32) -> i32 {
     saturate(hi + i64::from(ah * bl) + i64::from(al * bh) + i64::from(lo))
 }
 
-/// `⌊a·b / 2³²⌋` for unsigned words, from 16-bit halves (four `muls` on a Cortex-M0).
+/// `a·b / 2³²` for unsigned words from 16-bit halves, truncated: the low × low product and the
+/// fractional parts of the two cross products are dropped, so the result is `⌊a·b / 2³²⌋`
+/// minus 0, 1 or 2 (a relative error below 2⁻²⁸ for the Q2.30/Q4.28 words of
+/// [`recip_sqrt_q16`]). Three `muls` on a Cortex-M0; the exact high word would be recognised
+/// by LLVM and compiled into a call to the 64-bit multiply, several times dearer.
 #[inline]
 fn mul_hi(a: u32, b: u32) -> u32 {
     let (ah, al) = (a >> 16, a & 0xFFFF);
     let (bh, bl) = (b >> 16, b & 0xFFFF);
-    let mid = ((al * bl) >> 16) + ((ah * bl) & 0xFFFF) + ((al * bh) & 0xFFFF);
-    ah * bh + ((ah * bl) >> 16) + ((al * bh) >> 16) + (mid >> 16)
+    ah * bh + ((ah * bl) >> 16) + ((al * bh) >> 16)
 }
 
 /// First guesses of `1/√f` for `f = (i + 16.5)/64`, `i = 0..48` (the 48 sub-intervals of
@@ -196,18 +199,34 @@ const RSQRT_GUESS: [u32; 48] = {
     t
 };
 
+/// `(x·2^shift, shift)` with the smallest even `shift` that puts `x > 0` in `[2³⁰, 2³²)`
+/// (`shift = leading_zeros(x) & !1`). A binary search of four compares: a Cortex-M0 has no
+/// `clz`, and the library routine it would call costs several times more.
+#[inline]
+fn normalise_even(mut x: u32) -> (u32, u32) {
+    let mut shift = 0;
+    for step in [16, 8, 4, 2] {
+        if x < 1 << (32 - step) {
+            x <<= step;
+            shift += step;
+        }
+    }
+    (x, shift)
+}
+
 /// `2²⁴/√bits` rounded: the Q16.16 reciprocal square root of the Q16.16 value `bits`; `0` for
 /// `bits ≤ 0`. (For `bits = 1`, 2⁻¹⁶, the result is 256.)
 ///
 /// The argument is shifted by an even amount into `f ∈ [1/4, 1)` (Q0.32), a table gives
 /// `y ≈ 1/√f` within 1.6 %, and two Newton steps `y ← y·(3 − f·y²)/2` (error ε → 1.5·ε²) bring
-/// it below 10⁻⁶; then `y` is shifted back by half the normalisation. Only 32-bit multiplies.
+/// it below 10⁻⁶; then `y` is shifted back by half the normalisation. Only 32-bit multiplies
+/// (a truncated [`mul_hi`] costs at most a few units in 2⁻²⁸).
+#[inline(never)]
 fn recip_sqrt_q16(bits: i32) -> i32 {
     if bits <= 0 {
         return 0;
     }
-    let shift = (bits as u32).leading_zeros() & !1;
-    let f = (bits as u32) << shift; // f/2³² ∈ [1/4, 1)
+    let (f, shift) = normalise_even(bits as u32); // f/2³² ∈ [1/4, 1)
     let mut y = RSQRT_GUESS[((f >> 26) as usize).saturating_sub(16).min(47)]; // Q2.30
     for _ in 0..2 {
         let y2 = mul_hi(y, y); // Q4.28
@@ -230,9 +249,8 @@ fn sqrt_q16(bits: i32) -> i32 {
     if bits <= 0 {
         return 0;
     }
-    let x = bits as u32;
-    let shift = x.leading_zeros() & !1;
-    let root = isqrt_u32(x << shift);
+    let (x, shift) = normalise_even(bits as u32);
+    let root = isqrt_u32(x);
     // √(x·2¹⁶) = √(x·2^shift) · 2^(8 − shift/2).
     let half = shift / 2;
     let r = if half <= 8 {
@@ -317,6 +335,12 @@ mod tests {
     }
 
     proptest! {
+        #[test]
+        fn normalise_even_matches_leading_zeros(x in 1u32..=u32::MAX) {
+            let shift = x.leading_zeros() & !1;
+            prop_assert_eq!(normalise_even(x), (x << shift, shift));
+        }
+
         /// Against the floor of the exact root, computed in f64 (exact for 47-bit integers).
         #[test]
         fn sqrt_matches_f64_oracle(bits in 1i32..=i32::MAX) {

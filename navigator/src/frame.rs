@@ -1,6 +1,7 @@
 //! The wind-aligned frame the navigator steers in, kept from the last good wind reading.
 
 use crate::unit::repair;
+use crate::vec3::recip_norm;
 use crate::{Scalar, Vec3};
 
 /// Unit vectors derived from the sensed wind: upwind `u`, horizontal crosswind `c` (⟂ wind) and
@@ -11,8 +12,8 @@ use crate::{Scalar, Vec3};
 pub(crate) struct WindFrame<S> {
     /// Unit vector against the last good wind.
     pub upwind: Vec3<S>,
-    /// Horizontal unit vector perpendicular to the last wind with a horizontal part.
-    pub cross: Vec3<S>,
+    /// Horizontal unit vector perpendicular to the last wind with a horizontal part (`z = 0`).
+    cross: Vec3<S>,
 }
 
 impl<S: Scalar> WindFrame<S> {
@@ -35,18 +36,24 @@ impl<S: Scalar> WindFrame<S> {
         }
     }
 
-    /// Recomputes `cross` from `upwind` (`ẑ × wind`); a vertical wind keeps the previous one,
-    /// which is horizontal and therefore still perpendicular to it.
-    #[inline]
-    pub fn refresh_cross(&mut self) {
-        if let Some(c) = Vec3::new(self.upwind.y, -self.upwind.x, S::ZERO).normalized() {
-            self.cross = repair(c);
+    /// `k` times the horizontal crosswind unit vector `ẑ × wind`, recomputed from `upwind`
+    /// (and kept for [`up`](Self::up)); a vertical wind keeps the previous one, which is
+    /// horizontal and therefore still perpendicular to it. Two products per component pair:
+    /// `cross` is horizontal, its `z` is exactly 0.
+    #[inline(always)]
+    pub fn crosswind(&mut self, k: S) -> Vec3<S> {
+        let (x, y) = (self.upwind.y, -self.upwind.x);
+        if let Some(r) = recip_norm(x * x + y * y) {
+            self.cross = repair(Vec3::new(x * r, y * r, S::ZERO));
         }
+        Vec3::new(self.cross.x * k, self.cross.y * k, S::ZERO)
     }
 
-    /// Unit vector ⟂ wind and `cross`, with a non-negative vertical component.
+    /// Unit vector ⟂ wind and `cross`, with a non-negative vertical component: `cross × upwind`
+    /// with `cross.z = 0` (four products instead of six).
     #[inline]
     pub fn up(&self) -> Vec3<S> {
-        self.cross.cross(self.upwind)
+        let (c, u) = (self.cross, self.upwind);
+        Vec3::new(c.y * u.z, -(c.x * u.z), c.x * u.y - c.y * u.x)
     }
 }

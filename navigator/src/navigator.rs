@@ -189,18 +189,15 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
     /// Upwind turned by `rot` toward the current side, in the horizontal crosswind direction.
     #[inline]
     fn angled(&mut self, rot: Rot<S>) -> Vec3<S> {
-        self.frame.refresh_cross();
-        rot.toward(self.frame.upwind, self.frame.cross.scale(self.side))
+        let cross = self.frame.crosswind(self.side);
+        rot.toward(self.frame.upwind, cross)
     }
 
     #[inline]
     fn cast_direction(&mut self) -> Vec3<S> {
         let (base, schedule) = match self.plan.cast {
             CastPlan::Hover => return Vec3::ZERO,
-            CastPlan::Crosswind => {
-                self.frame.refresh_cross();
-                return self.frame.cross.scale(self.side);
-            }
+            CastPlan::Crosswind => return self.frame.crosswind(self.side),
             CastPlan::Legs { base, schedule } => (base, schedule),
         };
         if self.leg_left == 0 {
@@ -222,23 +219,25 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
             };
         }
         self.leg_left = self.leg_left.saturating_sub(1);
-        self.frame.refresh_cross();
+        // `side` is ±1: a sign change, not a product.
+        let cross = if self.side > S::ZERO {
+            self.plan.leg_cross
+        } else {
+            -self.plan.leg_cross
+        };
         let vert = if self.leg_index & 2 == 0 {
             self.plan.leg_vert
         } else {
             -self.plan.leg_vert
         };
-        self.frame.cross.scale(self.side * self.plan.leg_cross) + self.frame.up().scale(vert)
+        self.frame.crosswind(cross) + self.frame.up().scale(vert)
     }
 
     #[inline]
     fn wait_direction(&mut self) -> Vec3<S> {
         match self.plan.wait {
             WaitPlan::Hover => Vec3::ZERO,
-            WaitPlan::Crosswind => {
-                self.frame.refresh_cross();
-                self.frame.cross.scale(self.side)
-            }
+            WaitPlan::Crosswind => self.frame.crosswind(self.side),
             WaitPlan::Walk(rot) => {
                 let sin = if self.rng.next_u32() & 1 == 0 {
                     rot.sin

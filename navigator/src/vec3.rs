@@ -67,20 +67,10 @@ impl<S: Scalar> Vec3<S> {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
     }
     /// The unit vector along `self`, or `None` when `self` is zero, tiny, not finite or too
-    /// long to measure.
-    ///
-    /// One test on the squared norm `q` covers every case: `1e-12 < q < MAX` fails for NaN
-    /// (every comparison is false), for infinities and `f32` overflow (`q = ∞`) and for a
-    /// saturated fixed-point `q` (`= MAX`, whose direction would come out longer than 1).
-    /// `|v| > 1e-6 ⇔ q > 1e-12`; one reciprocal square root instead of a root and a divide.
+    /// long to measure (see [`recip_norm`]).
     #[inline]
     pub fn normalized(self) -> Option<Self> {
-        let q = self.norm_sq();
-        if q > S::from_f32(1e-12) && q < S::from_f32(f32::MAX) {
-            Some(self.scale(q.recip_sqrt()))
-        } else {
-            None
-        }
+        recip_norm(self.norm_sq()).map(|k| self.scale(k))
     }
     /// `self` shortened to at most `max_norm` (direction kept).
     #[inline]
@@ -96,6 +86,21 @@ impl<S: Scalar> Vec3<S> {
     #[inline]
     pub fn to_f32(self) -> Vec3<f32> {
         Vec3::new(self.x.to_f32(), self.y.to_f32(), self.z.to_f32())
+    }
+}
+
+/// `1/√q` for the squared norm `q` of a vector that can be normalised, else `None`.
+///
+/// One test covers every case: `1e-12 < q < MAX` fails for NaN (every comparison is false),
+/// for infinities and `f32` overflow (`q = ∞`) and for a saturated fixed-point `q` (`= MAX`,
+/// whose direction would come out longer than 1). `|v| > 1e-6 ⇔ q > 1e-12`; one reciprocal
+/// square root instead of a root and a divide.
+#[inline]
+pub(crate) fn recip_norm<S: Scalar>(q: S) -> Option<S> {
+    if q > S::from_f32(1e-12) && q < S::from_f32(f32::MAX) {
+        Some(q.recip_sqrt())
+    } else {
+        None
     }
 }
 

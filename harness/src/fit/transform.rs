@@ -101,7 +101,7 @@ impl Affine {
     /// Parses and validates transform TOML; `origin` names the source in errors.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, TransformError> {
         let at = |offset: usize, message: String| {
-            let (line, column) = line_column(text, offset);
+            let (line, column) = crate::scenario::line_column(text, offset);
             TransformError::Parse {
                 origin: origin.to_string(),
                 line,
@@ -150,14 +150,6 @@ impl Affine {
             offset: [o[0], o[1], o[2]],
         })
     }
-}
-
-/// 1-based line and column (in characters) of byte `offset` in `text`.
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = text.get(..offset.min(text.len())).unwrap_or(text);
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, column)
 }
 
 #[cfg(test)]
