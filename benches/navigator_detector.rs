@@ -1,6 +1,6 @@
 //! The firmware's control tick on the host: navigator + bounded-acceleration follower + online
 //! detector (`firmware/src/golden.rs`'s `Pilot`), in `f32` and in Q16.16 fixed point, over the
-//! golden sensor trace (`tests/golden/trace.bin`, 375 ticks: wait, three odor patches, casts,
+//! golden sensor trace (`tests/golden/trace.bin`, 375 ticks: wait, five odor patches, casts,
 //! dropouts). Each iteration replays the whole trace from a fresh pilot; throughput is in
 //! ticks, so criterion's time per element is the time per tick. The detector alone is
 //! measured too, on the velocities the f32 pilot flies.

@@ -4,9 +4,9 @@
 # `cargo test --test golden`), and prints one `target=… steps=… instructions_per_step=…` line
 # per target. Then checks that the step links with `panic-never` on every target and prints the
 # flash/RAM of each image (`llvm-size`, or GNU `size`). Fails on any missing tool, build error,
-# golden mismatch or panic path. The instruction bars (issue 7: ≤ 400 per tick on M4F f32,
-# ≤ 1500 on M0 fixed) are checked and a miss is printed as `BAR MISSED`; it fails the script
-# only with FIRMWARE_ENFORCE_BARS=1.
+# golden mismatch or panic path. The bars (issue 7: ≤ 400 instructions per tick on M4F f32,
+# ≤ 1500 on M0 fixed, ≤ 16 KiB flash per image) are checked and a miss is printed as
+# `BAR MISSED`; it fails the script only with FIRMWARE_ENFORCE_BARS=1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -87,12 +87,22 @@ for t in "${targets[@]}"; do
         [[ ${FIRMWARE_ENFORCE_BARS:-0} == 1 ]] && status=1
     fi
     if [[ -n $size_tool ]]; then
-        golden=$(( $(stat -c %s "$root/tests/golden/trace.bin") + $(stat -c %s "$root/tests/golden/expected_f32.bin") ))
-        "$size_tool" -A "$elf" | awk -v t="$t" -v golden="$golden" '
+        # Flash = everything loaded from flash (vectors, code, constants, .data's load image),
+        # golden trace and expected digests included; RAM = static data (.data, .bss).
+        expected=expected_f32.bin; [[ -n $feats ]] && expected=expected_fix.bin
+        golden=$(( $(stat -c %s "$root/tests/golden/trace.bin") + $(stat -c %s "$root/tests/golden/$expected") ))
+        sizes=$("$size_tool" -A "$elf" | awk -v t="$t" -v golden="$golden" '
             $1 ~ /^\.(vector_table|text|rodata|data|init|trap)/ { flash += $2 }
             $1 ~ /^\.(data|bss|uninit)$/ { ram += $2 }
             $1 == ".rodata" { rodata = $2 }
-            END { printf "size target=%s flash=%d (of which .rodata %d, golden files %d) ram_static=%d\n", t, flash, rodata, golden, ram }'
+            END { printf "size target=%s flash=%d (of which .rodata %d, golden files %d) ram_static=%d\n", t, flash, rodata, golden, ram }')
+        echo "$sizes"
+        # Bar (issue 7): firmware image ≤ 16 KiB of flash.
+        flash=$(sed -n 's/.* flash=\([0-9]*\).*/\1/p' <<<"$sizes")
+        if ((flash > 16384)); then
+            say "BAR MISSED: $t: $flash bytes of flash, bar 16384"
+            [[ ${FIRMWARE_ENFORCE_BARS:-0} == 1 ]] && status=1
+        fi
     fi
 done
 

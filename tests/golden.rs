@@ -11,11 +11,11 @@
 #[allow(dead_code)]
 mod golden;
 
-use golden::{EXPECTED_LEN, HEADER_LEN, Pilot, SENSE_LEN, TRACE_MAGIC, Wire};
+use golden::{EXPECTED_LEN, HEADER_LEN, Pilot, SENSE_LEN, TRACE_MAGIC, WIND_PER_MPS, Wire};
 use mothnav_navigator::{Command, EePhase, Fix, Phase, Scalar, Sense};
 use std::path::{Path, PathBuf};
 
-/// Ticks in the golden trace (5 s at 75 Hz: a wait, three patches, casts between them).
+/// Ticks in the golden trace (5 s at 75 Hz: a wait, five odor patches, casts between them).
 const TICKS: usize = 375;
 /// Odor patches, as half-open tick ranges.
 const PATCHES: [(usize, usize); 5] = [(40, 55), (60, 64), (150, 175), (260, 262), (300, 330)];
@@ -28,7 +28,7 @@ fn golden_dir() -> PathBuf {
 }
 
 /// The trace: a 0.25 m/s wind along +x with slow crosswind/vertical meanders and gusts, the
-/// odor patches above, two dropouts and a zero reading. Wind is stored in whole mm/s.
+/// odor patches above, two dropouts and a zero reading. Wind is stored in 1/256 m/s.
 fn trace() -> Vec<u8> {
     let mut out = Vec::with_capacity(HEADER_LEN + TICKS * SENSE_LEN);
     out.extend_from_slice(&TRACE_MAGIC);
@@ -44,14 +44,14 @@ fn trace() -> Vec<u8> {
         let odor = PATCHES.iter().any(|&(a, b)| (a..b).contains(&i));
         out.push(u8::from(odor));
         for w in wind {
-            let mm = if DROPOUTS.contains(&i) {
-                i16::MIN
+            let units = if DROPOUTS.contains(&i) {
+                i8::MIN
             } else if ZERO_WIND.contains(&i) {
                 0
             } else {
-                (w * 1000.0).round() as i16
+                (w * f64::from(WIND_PER_MPS)).round() as i8 // |w| < 0.3 m/s: no saturation
             };
-            out.extend_from_slice(&mm.to_le_bytes());
+            out.extend_from_slice(&units.to_le_bytes());
         }
     }
     out
@@ -74,7 +74,7 @@ fn run<S: Wire>(trace: &[u8]) -> (Vec<u8>, Vec<Outcome>) {
     for rec in trace[HEADER_LEN..].chunks_exact(SENSE_LEN) {
         let sense: Sense<S> = golden::decode_sense(rec.try_into().unwrap());
         let (command, detected) = pilot.tick(sense);
-        file.extend_from_slice(&golden::encode_outcome(&command, detected));
+        file.extend_from_slice(&golden::expected_entry(&command, detected));
         let v = command.velocity.to_f32();
         outcomes.push(Outcome {
             command: Command {
@@ -193,20 +193,30 @@ fn pilot_state_fits_in_256_bytes() {
 /// Sanity of the format helpers against hand-made bytes.
 #[test]
 fn format_helpers_decode_hand_made_records() {
-    let s: Sense<f32> = golden::decode_sense(&[1, 0xFA, 0x00, 0x00, 0x80, 0x18, 0xFC]);
+    let s: Sense<f32> = golden::decode_sense(&[1, 0x40, 0x80, 0xC0]);
     assert!(s.odor);
-    assert_eq!(s.wind.x, 0.25); // 250 mm/s
-    assert!(s.wind.y.is_nan()); // i16::MIN = dropout
-    assert_eq!(s.wind.z, -1.0); // 0xFC18 = −1000 mm/s
-    let mut file = b"MNTR".to_vec();
+    assert_eq!(s.wind.x, 0.25); // 64/256 m/s
+    assert!(s.wind.y.is_nan()); // i8::MIN = dropout
+    assert_eq!(s.wind.z, -0.25); // 0xC0 = −64
+    let s: Sense<Fix> = golden::decode_sense(&[0, 0x01, 0x7F, 0x81]);
+    assert!(!s.odor);
+    // 1/256 = 0x100 in Q16.16, exactly; 127/256 and −127/256 likewise.
+    assert_eq!(s.wind.x.to_bits(), 0x100);
+    assert_eq!(s.wind.y.to_bits(), 127 << 8);
+    assert_eq!(s.wind.z.to_bits(), -127 << 8);
+    // FNV-1a-32 reference values: "" → offset basis, "a" → 0xe40c292c, "foobar" → 0xbf9cf968.
+    assert_eq!(golden::digest(b""), 0x811c_9dc5);
+    assert_eq!(golden::digest(b"a"), 0xe40c_292c);
+    assert_eq!(golden::digest(b"foobar"), 0xbf9c_f968);
+    let mut file = b"MNT8".to_vec();
     file.extend_from_slice(&2u32.to_le_bytes());
-    file.extend_from_slice(&[0; 14]);
+    file.extend_from_slice(&[0; 8]);
     assert_eq!(golden::checked_len(&file, TRACE_MAGIC, SENSE_LEN), Some(2));
     assert_eq!(
-        golden::checked_len(&file[..20], TRACE_MAGIC, SENSE_LEN),
+        golden::checked_len(&file[..15], TRACE_MAGIC, SENSE_LEN),
         None
     );
-    assert_eq!(golden::checked_len(&file, *b"MNF3", SENSE_LEN), None);
+    assert_eq!(golden::checked_len(&file, *b"MNH3", SENSE_LEN), None);
     let cmd = Command {
         velocity: mothnav_navigator::Vec3::new(1.0f32, -2.0, 0.5),
         phase: Phase::Explore,
@@ -223,4 +233,8 @@ fn format_helpers_decode_hand_made_records() {
     assert_eq!(rec[0..4], [0x00, 0x00, 0x01, 0x00]); // 1.0 = 0x0001_0000
     assert_eq!(rec[4..8], [0x00, 0x00, 0xFF, 0xFF]); // −1.0 = 0xFFFF_0000
     assert_eq!(rec[12], 0);
+    assert_eq!(
+        golden::expected_entry(&fix, EePhase::Explore),
+        golden::digest(&rec).to_le_bytes()
+    );
 }

@@ -2,15 +2,20 @@
 //!
 //! Shared, word for word, by the firmware and by the host test `tests/golden.rs` (which
 //! includes this file with `#[path]`), so both run the same tick and read the same bytes.
-//! All multi-byte fields are little-endian.
+//! All multi-byte fields are little-endian. Both files are kept small (about 1.5 KB each for
+//! 375 ticks) because they are linked into the firmware image, whose flash bar is 16 KiB.
 //!
-//! * `trace.bin`: `b"MNTR"`, `u32` tick count `n`, then `n` records of [`SENSE_LEN`] bytes:
-//!   `u8` odor (0 or 1), then the wind x, y, z as `i16` in mm/s, where `i16::MIN` stands for a
+//! * `trace.bin`: `b"MNT8"`, `u32` tick count `n`, then `n` records of [`SENSE_LEN`] bytes:
+//!   `u8` odor (0 or 1), then the wind x, y, z as `i8` in units of 1/256 m/s (±0.5 m/s, a
+//!   resolution of 3.9 mm/s; exact in `f32` and in Q16.16), where `i8::MIN` stands for a
 //!   non-finite reading (a sensor dropout).
-//! * `expected_f32.bin`, `expected_fix.bin`: `b"MNF3"` or `b"MNFX"`, `u32` `n`, then `n`
-//!   records of [`EXPECTED_LEN`] bytes: the command velocity x, y, z as the scalar's raw 32
-//!   bits (`f32::to_bits`, or the Q16.16 word), then one byte: bits 0–1 the navigator's phase
-//!   (0 wait, 1 exploit, 2 explore), bit 2 the detector's (1 = exploit).
+//! * `expected_f32.bin`, `expected_fix.bin`: `b"MNH3"` or `b"MNHX"`, `u32` `n`, then `n`
+//!   `u32` digests ([`digest`], FNV-1a) of the tick's 13-byte outcome record
+//!   ([`encode_outcome`]): the command velocity x, y, z as the scalar's raw 32 bits
+//!   (`f32::to_bits`, or the Q16.16 word), then one byte: bits 0–1 the navigator's phase
+//!   (0 wait, 1 exploit, 2 explore), bit 2 the detector's (1 = exploit). A digest instead of
+//!   the record cuts the file from 13 to 4 bytes a tick; a wrong outcome still fails at its
+//!   own tick, except with probability 2⁻³² per tick.
 
 use mothnav_navigator::{
     Command, Detector, DetectorConfig, EePhase, Fix, Follower, Navigator, NavigatorConfig, Phase,
@@ -26,13 +31,17 @@ pub const A_MAX: f32 = 2.0;
 /// Seed of the navigator's random generator.
 pub const SEED: u64 = 7;
 /// Bytes per tick in `trace.bin`.
-pub const SENSE_LEN: usize = 7;
-/// Bytes per tick in the expected files.
-pub const EXPECTED_LEN: usize = 13;
+pub const SENSE_LEN: usize = 4;
+/// Bytes per tick in the expected files (one digest).
+pub const EXPECTED_LEN: usize = 4;
+/// Bytes of one outcome record, before it is digested.
+pub const OUTCOME_LEN: usize = 13;
+/// Wind units per m/s in `trace.bin`.
+pub const WIND_PER_MPS: f32 = 256.0;
 /// Header length: magic and tick count.
 pub const HEADER_LEN: usize = 8;
 /// Magic of `trace.bin`.
-pub const TRACE_MAGIC: [u8; 4] = *b"MNTR";
+pub const TRACE_MAGIC: [u8; 4] = *b"MNT8";
 
 /// A scalar with a fixed 32-bit wire representation.
 pub trait Wire: Scalar {
@@ -43,14 +52,14 @@ pub trait Wire: Scalar {
 }
 
 impl Wire for f32 {
-    const MAGIC: [u8; 4] = *b"MNF3";
+    const MAGIC: [u8; 4] = *b"MNH3";
     fn to_wire(self) -> u32 {
         self.to_bits()
     }
 }
 
 impl Wire for Fix {
-    const MAGIC: [u8; 4] = *b"MNFX";
+    const MAGIC: [u8; 4] = *b"MNHX";
     fn to_wire(self) -> u32 {
         self.to_bits() as u32
     }
@@ -89,19 +98,19 @@ impl<S: Scalar> Pilot<S> {
 
 /// Decodes one `trace.bin` record.
 pub fn decode_sense<S: Scalar>(r: &[u8; SENSE_LEN]) -> Sense<S> {
-    let axis = |lo: u8, hi: u8| match i16::from_le_bytes([lo, hi]) {
-        i16::MIN => S::from_f32(f32::NAN),
-        mm => S::from_f32(f32::from(mm) * 1e-3),
+    let axis = |b: u8| match b as i8 {
+        i8::MIN => S::from_f32(f32::NAN),
+        v => S::from_f32(f32::from(v) * (1.0 / WIND_PER_MPS)),
     };
     Sense {
         odor: r[0] != 0,
-        wind: Vec3::new(axis(r[1], r[2]), axis(r[3], r[4]), axis(r[5], r[6])),
+        wind: Vec3::new(axis(r[1]), axis(r[2]), axis(r[3])),
     }
 }
 
-/// Encodes one tick's outcome as an expected-file record.
-pub fn encode_outcome<S: Wire>(command: &Command<S>, detected: EePhase) -> [u8; EXPECTED_LEN] {
-    let mut out = [0u8; EXPECTED_LEN];
+/// Encodes one tick's outcome as a 13-byte record (see the module docs).
+pub fn encode_outcome<S: Wire>(command: &Command<S>, detected: EePhase) -> [u8; OUTCOME_LEN] {
+    let mut out = [0u8; OUTCOME_LEN];
     let v = command.velocity;
     out[0..4].copy_from_slice(&v.x.to_wire().to_le_bytes());
     out[4..8].copy_from_slice(&v.y.to_wire().to_le_bytes());
@@ -113,6 +122,20 @@ pub fn encode_outcome<S: Wire>(command: &Command<S>, detected: EePhase) -> [u8; 
     };
     out[12] = phase | if detected == EePhase::Exploit { 4 } else { 0 };
     out
+}
+
+/// 32-bit FNV-1a of `bytes` (offset basis 2166136261, prime 16777619). Not inlined, so that
+/// none of it is scheduled into the firmware's measured tick.
+#[inline(never)]
+pub fn digest(bytes: &[u8]) -> u32 {
+    bytes.iter().fold(0x811c_9dc5, |h, &b| {
+        (h ^ u32::from(b)).wrapping_mul(0x0100_0193)
+    })
+}
+
+/// The expected-file entry of one tick: the digest of its outcome record.
+pub fn expected_entry<S: Wire>(command: &Command<S>, detected: EePhase) -> [u8; EXPECTED_LEN] {
+    digest(&encode_outcome(command, detected)).to_le_bytes()
 }
 
 /// The tick count of a file with the given magic, if its header and length are consistent.

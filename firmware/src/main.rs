@@ -55,7 +55,7 @@ fn replay() -> Result<(u32, u64), Failure> {
         let mark = counter.mark();
         let (command, detected) = pilot.tick(core::hint::black_box(sense));
         counter.add_since(mark);
-        if golden::encode_outcome(&command, detected)[..] != *want {
+        if golden::expected_entry(&command, detected)[..] != *want {
             return Err(Failure::Mismatch(ticks));
         }
         ticks += 1;

@@ -221,7 +221,6 @@ fn normalise_even(mut x: u32) -> (u32, u32) {
 /// `y ≈ 1/√f` within 1.6 %, and two Newton steps `y ← y·(3 − f·y²)/2` (error ε → 1.5·ε²) bring
 /// it below 10⁻⁶; then `y` is shifted back by half the normalisation. Only 32-bit multiplies
 /// (a truncated [`mul_hi`] costs at most a few units in 2⁻²⁸).
-#[inline(never)]
 fn recip_sqrt_q16(bits: i32) -> i32 {
     if bits <= 0 {
         return 0;

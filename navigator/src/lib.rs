@@ -35,3 +35,8 @@ pub use phase::Phase;
 pub use preset::{Preset, UnknownPreset};
 pub use scalar::Scalar;
 pub use vec3::Vec3;
+
+/// The workspace README's examples, compiled and run as doctests of this crate.
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+mod workspace_readme {}

@@ -3,7 +3,7 @@
 use crate::config::{ConfigError, NavigatorConfig};
 use crate::frame::WindFrame;
 use crate::plan::{CastPlan, Plan, Rot, Schedule, SurgePlan, WaitPlan};
-use crate::unit::{at_most_unit, toward_unit};
+use crate::unit::{at_most_unit, repair, toward_unit};
 use crate::{Command, Phase, Scalar, Sense, Vec3};
 use rand_core::RngCore;
 
@@ -46,7 +46,8 @@ fn scaled_ticks(n: u32, factor: f32) -> u32 {
 
 /// A uniformly random horizontal unit vector `(x, y)`, without trigonometry: a point uniform in
 /// the square `[−1, 1)²` is kept when it lies in the unit disc (away from the centre, where its
-/// direction would be poorly resolved) and normalised. A try succeeds with probability
+/// direction would be poorly resolved) and normalised ([`repair`]ed with an approximate `sqrt`,
+/// to ~1e-3). A try succeeds with probability
 /// `π/4 − 10⁻⁴π ≈ 0.785`; all 16 fail with probability `≈ 2·10⁻¹¹`, and then it is `(1, 0)`.
 fn random_heading<R: RngCore>(rng: &mut R) -> (f32, f32) {
     let coordinate = |rng: &mut R| rng.next_u32() as i32 as f32 * (1.0 / 2_147_483_648.0);
@@ -55,7 +56,8 @@ fn random_heading<R: RngCore>(rng: &mut R) -> (f32, f32) {
         let q = x * x + y * y;
         if q > 1e-4 && q <= 1.0 {
             let k = 1.0 / Scalar::sqrt(q);
-            return (x * k, y * k);
+            let h = repair(Vec3::new(x * k, y * k, 0.0));
+            return (h.x, h.y);
         }
     }
     (1.0, 0.0)
@@ -265,9 +267,10 @@ mod tests {
     use rand_core::SeedableRng;
     use rand_xoshiro::Xoshiro128PlusPlus;
 
-    /// Unit length (checked in `f64`), no preferred direction: the mean of `(cos, sin)` is 0
-    /// within 4.5 standard errors (`√(1/2n)`) and each octant gets `n/8` within 4.5 binomial
-    /// standard deviations.
+    /// Unit length (checked in `f64`; `micromath`'s repaired roots to 1e-2, as in
+    /// `tests/common`), no preferred direction: the mean of `(cos, sin)` is 0 within 4.5
+    /// standard errors (`√(1/2n)`) and each octant gets `n/8` within 4.5 binomial standard
+    /// deviations.
     #[test]
     fn random_heading_is_a_uniform_unit_vector() {
         let mut rng = Xoshiro128PlusPlus::seed_from_u64(3);
@@ -276,7 +279,8 @@ mod tests {
         for _ in 0..n {
             let (x, y) = random_heading(&mut rng);
             let (x, y) = (f64::from(x), f64::from(y));
-            assert!(((x * x + y * y).sqrt() - 1.0).abs() < 1e-6, "({x}, {y})");
+            let tol = if cfg!(feature = "libm") { 1e-6 } else { 1e-2 };
+            assert!(((x * x + y * y).sqrt() - 1.0).abs() < tol, "({x}, {y})");
             sx += x;
             sy += y;
             let octant = (y.atan2(x) + core::f64::consts::PI) / core::f64::consts::FRAC_PI_4;

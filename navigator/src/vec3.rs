@@ -67,7 +67,8 @@ impl<S: Scalar> Vec3<S> {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
     }
     /// The unit vector along `self`, or `None` when `self` is zero, tiny, not finite or too
-    /// long to measure (see [`recip_norm`]).
+    /// long to measure: `None` unless `1e-12 < |self|² < MAX`, a test that NaN, infinities,
+    /// `f32` overflow and a saturated fixed-point `|self|²` all fail.
     #[inline]
     pub fn normalized(self) -> Option<Self> {
         recip_norm(self.norm_sq()).map(|k| self.scale(k))
