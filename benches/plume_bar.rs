@@ -5,7 +5,9 @@
 //! wind grid with K = 0.1 m²/s and 10 % boundary noise, 20 puffs/s, 15 s warm-up) at
 //! dt = 0.01 s. Each step: advance the plume, sense concentration and wind at every agent, move
 //! every agent upwind at 0.2 m/s; agents start spread over x ∈ [2, 2.5], y ∈ [−0.2, 0.2], z = 0.
-//! After the warm-up (not timed) `SECONDS` simulated seconds are timed, best of `REPEATS`.
+//! After the warm-up (not timed) `SECONDS` simulated seconds are run `RUNS` times from the same
+//! warm plume, and the total is timed; best of `REPEATS`. (The kernel may account thread CPU time
+//! in scheduler ticks of a few ms, so each timed section lasts well over a tenth of a second.)
 //!
 //! Prints (a) agent-steps per second with 100 agents sharing the plume and (b) the time per
 //! simulated second of one agent alone, in CPU time of this thread (from
@@ -21,7 +23,8 @@ use std::time::Instant;
 
 const DT: f64 = 0.01;
 const SECONDS: f64 = 10.0;
-const REPEATS: usize = 5;
+const REPEATS: usize = 3;
+const RUNS: usize = 10;
 
 /// The scenario of `scripts/pompy_bench.py`.
 fn scenario() -> Scenario {
@@ -72,16 +75,18 @@ fn thread_cpu_time() -> Option<f64> {
     Some(ns * 1e-9)
 }
 
-/// Best (CPU, wall) seconds over the repeats for `n` agents.
+/// Best (CPU, wall) seconds per run of `steps` steps over the repeats for `n` agents.
 fn time_agents(warm: &Plume, n: usize, steps: usize) -> (f64, f64) {
     let (mut best_cpu, mut best_wall) = (f64::INFINITY, f64::INFINITY);
     for _ in 0..REPEATS {
-        let (mut plume, mut points) = (warm.clone(), agents(n));
+        let mut runs: Vec<_> = (0..RUNS).map(|_| (warm.clone(), agents(n))).collect();
         let (cpu0, wall0) = (thread_cpu_time(), Instant::now());
-        black_box(run(&mut plume, &mut points, steps));
-        let wall = wall0.elapsed().as_secs_f64();
+        for (plume, points) in &mut runs {
+            black_box(run(plume, points, steps));
+        }
+        let wall = wall0.elapsed().as_secs_f64() / RUNS as f64;
         let cpu = match (cpu0, thread_cpu_time()) {
-            (Some(a), Some(b)) => b - a,
+            (Some(a), Some(b)) => (b - a) / RUNS as f64,
             _ => wall,
         };
         best_cpu = best_cpu.min(cpu);

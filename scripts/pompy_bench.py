@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Time pompy 0.1.1 on the scenario that `benches/plume.rs` (group `pompy_equivalent`) runs in mothnav.
+"""Time pompy 0.1.1 on the scenario and loop that `benches/plume_bar.rs` runs in mothnav.
 
 Scenario (the issue-3 bar): a 3 m x 1 m tunnel (x in [-0.2, 2.8], y in [-0.5, 0.5]), source at
 the origin, mean wind 0.25 m/s along +x, dt = 0.01 s, Poisson puff release 20/s, puff initial

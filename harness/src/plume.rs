@@ -106,16 +106,15 @@ impl Plume {
         self.index.concentration(p)
     }
 
-    /// Concentrations at many points at once: `out[i]` for `points[i]`. Each query visits only
-    /// the puffs near its point.
+    /// Concentrations at many points at once: `out[i]` for `points[i]`, equal to
+    /// [`Plume::concentration_at`] there. Each query visits only the puffs near its point, and
+    /// consecutive points in one cell of the index share the visit (so list nearby agents
+    /// together).
     ///
     /// # Panics
     /// If `points` and `out` differ in length.
     pub fn concentrations(&self, points: &[[f64; 3]], out: &mut [f64]) {
-        assert_eq!(points.len(), out.len(), "one output per point");
-        for (p, c) in points.iter().zip(out) {
-            *c = self.index.concentration(*p);
-        }
+        self.index.concentrations(points, out);
     }
 
     /// Number of puffs alive.

@@ -107,46 +107,6 @@ pub fn puff_concentration(mass: f64, r2: f64, d2: f64) -> f64 {
     mass / (variance * variance.sqrt()) * (-d2 / (2.0 * r2)).exp()
 }
 
-/// `e^x` for the exponents a query meets inside the cut-off, `x ∈ [−CUTOFF_RADII²/2, 0]`, to within
-/// a few units in the last place; arguments below `−13` give `e^{−13}` (the query masks them).
-///
-/// Inlined and branch-free, unlike the libm call: Cody–Waite reduction `x = k·ln 2 + r` with
-/// `|r| ≤ ½ ln 2`, the Taylor series of `e^r` to degree 13 (truncation `< 10⁻¹⁷`), and `2^k` set
-/// in the exponent bits.
-#[inline(always)]
-fn exp_within_cutoff(x: f64) -> f64 {
-    const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
-    /// Adding and subtracting 1.5·2⁵² rounds a small float to the nearest integer.
-    const ROUND: f64 = 6_755_399_441_055_744.0;
-    /// `1/n!` from `n = 13` down to `n = 0`, the Taylor coefficients in Horner order.
-    const INV_FACTORIALS: [f64; 14] = [
-        1.605_904_383_682_161_3e-10,
-        2.087_675_698_786_81e-9,
-        2.505_210_838_544_172e-8,
-        2.755_731_922_398_589e-7,
-        2.755_731_922_398_589_3e-6,
-        2.480_158_730_158_73e-5,
-        1.984_126_984_126_984e-4,
-        1.388_888_888_888_889e-3,
-        8.333_333_333_333_333e-3,
-        4.166_666_666_666_666_4e-2,
-        1.666_666_666_666_666_6e-1,
-        0.5,
-        1.0,
-        1.0,
-    ];
-    let x = x.max(-13.0);
-    let k = (x * std::f64::consts::LOG2_E + ROUND) - ROUND;
-    let r = (x - k * LN2_HI) - k * LN2_LO;
-    let mut poly = 0.0;
-    for c in INV_FACTORIALS {
-        poly = poly * r + c;
-    }
-    // k ∈ [−19, 0]: a normal power of two.
-    poly * f64::from_bits(((k as i64 + 1023) as u64) << 52)
-}
-
 /// The puffs of one plume realisation, stored as columns.
 #[derive(Clone, Debug)]
 pub struct Puffs {
@@ -243,22 +203,27 @@ impl Puffs {
         self.release(t);
         let (dt, std, growth) = (self.dt, self.step_std, self.growth * self.dt);
         // The random-walk steps first, in puff order (x, y, z of puff 0, then of puff 1, …), so
-        // that the loop below makes no calls and keeps its state in registers.
+        // that the loop below, with the wind interpolation inlined into it, is free of calls.
         let rng = &mut self.rng;
         self.normals.clear();
         self.normals
             .extend((0..3 * self.x.len()).map(|_| rng.sample::<f64, _>(StandardNormal)));
         let columns = self.x.iter_mut().zip(&mut self.y).zip(&mut self.z);
+        let mut all_inside = true;
         for (((x, y), z), xi) in columns.zip(self.normals.chunks_exact(3)) {
             let w = wind([*x, *y, *z]);
             *x = *x + w[0] * dt + std * xi[0];
             *y = *y + w[1] * dt + std * xi[1];
             *z = *z + w[2] * dt + std * xi[2];
+            all_inside &= tunnel.contains([*x, *y, *z]);
         }
         for r2 in &mut self.r2 {
             *r2 += growth;
         }
-        self.drop_outside(tunnel);
+        // Most steps no puff leaves.
+        if !all_inside {
+            self.drop_outside(tunnel);
+        }
     }
 
     /// Removes the puffs outside `tunnel`, keeping the others in order.
@@ -384,13 +349,15 @@ impl PuffIndex {
 
     /// The cell holding `p` (clamped into the grid).
     fn cell_index(&self, p: [f64; 3]) -> usize {
-        let mut index = 0;
-        for a in (0..3).rev() {
-            let i =
-                (((p[a] - self.origin[a]) * self.inv_cell).max(0.0) as usize).min(self.dims[a] - 1);
-            index = index * self.dims[a] + i;
-        }
-        index
+        let [i, j, k] = self.cell_coords(p);
+        (k * self.dims[1] + j) * self.dims[0] + i
+    }
+
+    /// Coordinates of the cell holding `p` (clamped into the grid; a NaN coordinate gives 0).
+    fn cell_coords(&self, p: [f64; 3]) -> [usize; 3] {
+        std::array::from_fn(|a| {
+            (((p[a] - self.origin[a]) * self.inv_cell).max(0.0) as usize).min(self.dims[a] - 1)
+        })
     }
 
     /// Cell range along axis `a` that the reach around `p` overlaps, or `None` if outside.
@@ -404,6 +371,58 @@ impl PuffIndex {
             Some((lo.max(0.0) as usize, (hi as usize).min(top)))
         } else {
             None
+        }
+    }
+
+    /// Concentrations at many points, `out[i]` at `points[i]`, each equal to
+    /// [`Self::concentration`] there (the same terms added in the same order, slot by slot).
+    ///
+    /// Runs of consecutive points in one cell are answered together: since a cell is at least
+    /// the reach wide, every puff within reach of such a point lies in the 3 × 3 × 3 cells around
+    /// it, so those candidates are read once for the whole run; and nearby points mostly agree on
+    /// which candidates are within their cut-off, which the branch predictor rewards.
+    ///
+    /// # Panics
+    /// If `points` and `out` differ in length.
+    pub fn concentrations(&self, points: &[[f64; 3]], out: &mut [f64]) {
+        assert_eq!(points.len(), out.len(), "one output per point");
+        out.fill(0.0);
+        let mut first = 0;
+        while first < points.len() {
+            let home = self.cell_coords(points[first]);
+            let run = points[first..]
+                .iter()
+                .take_while(|&&p| self.cell_coords(p) == home)
+                .count();
+            let end = first + run;
+            self.add_near(home, &points[first..end], &mut out[first..end]);
+            first = end;
+        }
+    }
+
+    /// Adds to `out[i]` the terms of the puffs in the cells around `home` within their cut-off
+    /// of `points[i]`, in slot order.
+    fn add_near(&self, home: [usize; 3], points: &[[f64; 3]], out: &mut [f64]) {
+        let near = |a: usize| {
+            let top = self.dims[a] - 1;
+            (home[a].saturating_sub(1), (home[a] + 1).min(top))
+        };
+        let ((i0, i1), (j0, j1), (k0, k1)) = (near(0), near(1), near(2));
+        let [nx, ny, _] = self.dims;
+        for k in k0..=k1 {
+            for j in j0..=j1 {
+                let row = (k * ny + j) * nx;
+                let slots = self.start[row + i0] as usize..self.start[row + i1 + 1] as usize;
+                for q in &self.sorted[slots] {
+                    for (p, c) in points.iter().zip(out.iter_mut()) {
+                        let (dx, dy, dz) = (p[0] - q.x, p[1] - q.y, p[2] - q.z);
+                        let d2 = dx * dx + dy * dy + dz * dz;
+                        if d2 < q.cut_sq {
+                            *c += q.peak * (d2 * q.neg_inv_2r2).exp();
+                        }
+                    }
+                }
+            }
         }
     }
 
@@ -424,14 +443,12 @@ impl PuffIndex {
                     self.start[row + i0] as usize,
                     self.start[row + i1 + 1] as usize,
                 );
-                // Branch-free: every candidate's term is computed, those beyond their cut-off
-                // masked to zero (whether a candidate is within reach is a coin toss the branch
-                // predictor loses).
                 for q in &self.sorted[from..to] {
                     let (dx, dy, dz) = (p[0] - q.x, p[1] - q.y, p[2] - q.z);
                     let d2 = dx * dx + dy * dy + dz * dz;
-                    let term = q.peak * exp_within_cutoff(d2 * q.neg_inv_2r2);
-                    sum += if d2 < q.cut_sq { term } else { 0.0 };
+                    if d2 < q.cut_sq {
+                        sum += q.peak * (d2 * q.neg_inv_2r2).exp();
+                    }
                 }
             }
         }
@@ -485,19 +502,6 @@ mod tests {
             mean,
             v.map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0),
         )
-    }
-
-    #[test]
-    fn the_inlined_exp_matches_libm_over_the_cutoff_range() {
-        let mut worst: f64 = 0.0;
-        for i in 0..=100_000 {
-            let x = -13.0 * i as f64 / 100_000.0;
-            let (fast, exact) = (exp_within_cutoff(x), x.exp());
-            worst = worst.max((fast / exact - 1.0).abs());
-        }
-        assert!(worst < 4.0 * f64::EPSILON, "relative error {worst}");
-        assert_eq!(exp_within_cutoff(0.0), 1.0);
-        assert_eq!(exp_within_cutoff(-1e9), exp_within_cutoff(-13.0));
     }
 
     #[test]
@@ -612,6 +616,38 @@ mod tests {
             p.step(0.0, &tunnel, |_| [-1.0, 0.0, 0.0]);
         }
         assert!(p.is_empty());
+    }
+
+    #[test]
+    fn the_batch_query_equals_the_single_queries_bit_for_bit() {
+        // Puffs from a real plume-like release; points in runs that share cells (a dense line),
+        // scattered ones, ones outside the tunnel and a NaN.
+        let tunnel = TunnelConfig::default();
+        let cfg = PuffConfig::default();
+        let mut p = Puffs::new(&cfg, 0.01, stream(12, Domain::Puffs, 0));
+        for _ in 0..1500 {
+            p.step(0.0, &tunnel, |q| [0.25, 0.05 * (3.0 * q[0]).sin(), 0.0]);
+        }
+        let mut index = PuffIndex::new(&tunnel);
+        index.rebuild(&p, 1.0);
+        let mut rng = stream(12, Domain::Stats, 0);
+        let mut points: Vec<[f64; 3]> = (0..200)
+            .map(|i| {
+                let f = i as f64 / 199.0;
+                [0.5 * f, 0.05 * (f - 0.5), 0.01]
+            })
+            .collect();
+        points.extend((0..200).map(|_| {
+            let u: [f64; 3] = std::array::from_fn(|_| rng.random::<f64>());
+            [-0.4 + 3.4 * u[0], -0.6 + 1.2 * u[1], -0.6 + 1.2 * u[2]]
+        }));
+        points.extend([[f64::NAN, 0.0, 0.0], [-0.25, 0.0, 0.0], [9.0, 9.0, 9.0]]);
+        let mut out = vec![-1.0; points.len()];
+        index.concentrations(&points, &mut out);
+        for (q, c) in points.iter().zip(&out) {
+            assert_eq!(c.to_bits(), index.concentration(*q).to_bits(), "at {q:?}");
+        }
+        assert!(out[..200].iter().filter(|&&c| c > 0.0).count() > 100);
     }
 
     #[test]
