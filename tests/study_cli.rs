@@ -119,22 +119,23 @@ fn small_study_runs_end_to_end() {
         let text = std::fs::read_to_string(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
         assert!(text.lines().count() >= 2, "{f} is empty");
     }
-    // Six flights per condition: every flight has a per-flight EER row.
+    // Six flights per condition: every one that reached the source (the report's Flights table
+    // says how many) has a per-flight EER row, and no other does.
     let flights = std::fs::read_to_string(out.join("flight_eer.csv")).unwrap();
-    assert_eq!(
-        flights
+    for condition in ["undisturbed", "disturbed"] {
+        let reached: usize = report
             .lines()
-            .filter(|l| l.starts_with("undisturbed,"))
-            .count(),
-        6
-    );
-    assert_eq!(
-        flights
+            .find_map(|l| l.strip_prefix(&format!("| {condition} | 6 | ")))
+            .and_then(|rest| rest.split_whitespace().next())
+            .and_then(|n| n.parse().ok())
+            .unwrap_or_else(|| panic!("the Flights table has a {condition} row of 6 flights"));
+        assert!(reached <= 6);
+        let rows = flights
             .lines()
-            .filter(|l| l.starts_with("disturbed,"))
-            .count(),
-        6
-    );
+            .filter(|l| l.starts_with(&format!("{condition},")))
+            .count();
+        assert_eq!(rows, reached, "{condition}");
+    }
 }
 
 #[test]

@@ -7,7 +7,11 @@ pub mod segment;
 pub mod simulate;
 pub mod study;
 
-/// `mothnav defaults`.
+/// `mothnav defaults`: the default scenario as TOML, a starting point for `--config` files.
 pub fn defaults() -> anyhow::Result<()> {
+    print!(
+        "{}",
+        mothnav_harness::scenario::Scenario::default().to_toml_string()
+    );
     Ok(())
 }
