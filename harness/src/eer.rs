@@ -374,15 +374,11 @@ pub fn parse_labels_csv(
         column: column.map(str::to_string),
         message,
     };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(input);
-    let header = reader
-        .headers()
-        .map_err(|e| err(Some(1), None, format!("cannot read the header: {e}")))?
-        .clone();
-    let header_line = reader.position().line().max(1);
+    let crate::tracks::CsvInput {
+        mut reader,
+        header,
+        header_line,
+    } = crate::tracks::open_csv(input, origin)?;
     let col = |name: &str| {
         header.iter().position(|h| h == name).ok_or_else(|| {
             err(
@@ -746,6 +742,23 @@ pub fn spearman(x: &[f64], y: &[f64]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn labels_errors_name_the_header_line_after_comments_and_the_bad_value() {
+        let e = parse_labels_csv("# made by hand\nflight,t\n".as_bytes(), "l.csv").unwrap_err();
+        assert_eq!(
+            (e.line, e.column.as_deref()),
+            (Some(2), Some("phase")),
+            "{e}"
+        );
+        let text = "flight,t,phase\na,0,explore\na,0.1,surge\n";
+        let e = parse_labels_csv(text.as_bytes(), "l.csv").unwrap_err();
+        assert_eq!(
+            (e.line, e.column.as_deref()),
+            (Some(3), Some("phase")),
+            "{e}"
+        );
+    }
 
     /// Centres 0.1, 0.2, 0.3 m with ±0.06 m annuli.
     fn grid() -> EerConfig {

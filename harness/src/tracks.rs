@@ -197,6 +197,41 @@ impl Columns {
     }
 }
 
+/// A CSV file in the dialect of tracks and labels files, with its header read.
+pub struct CsvInput<R> {
+    /// The reader, positioned at the first record.
+    pub reader: csv::Reader<R>,
+    /// The header record.
+    pub header: csv::StringRecord,
+    /// 1-based line of the header (after any leading comment lines).
+    pub header_line: u64,
+}
+
+/// Opens CSV text in the tracks dialect (fields trimmed, `#` comment lines) and reads its header.
+pub fn open_csv<R: Read>(input: R, origin: &str) -> Result<CsvInput<R>, TrackError> {
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(input);
+    let header = reader
+        .headers()
+        .map_err(|e| TrackError {
+            origin: origin.to_string(),
+            line: Some(1),
+            column: None,
+            message: format!("cannot read the header: {e}"),
+        })?
+        .clone();
+    // The reader now stands at the line after the header; the header record's own position
+    // does not count leading comment lines.
+    let header_line = reader.position().line().saturating_sub(1).max(1);
+    Ok(CsvInput {
+        reader,
+        header,
+        header_line,
+    })
+}
+
 /// Parses and validates tracks CSV from any reader; `origin` names it in errors.
 pub fn parse_tracks_csv(
     input: impl Read,
@@ -209,15 +244,11 @@ pub fn parse_tracks_csv(
         column: column.map(str::to_string),
         message,
     };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(input);
-    let header = reader
-        .headers()
-        .map_err(|e| err(Some(1), None, format!("cannot read the header: {e}")))?
-        .clone();
-    let header_line = header.position().map_or(1, |p| p.line());
+    let CsvInput {
+        mut reader,
+        header,
+        header_line,
+    } = open_csv(input, origin)?;
     let cols = Columns::from_header(&header, &|c, m| err(Some(header_line), c, m))?;
 
     let mut tracks: Vec<Track> = Vec::new();
@@ -566,6 +597,14 @@ mod tests {
         let e = parse_tracks_csv(text.as_bytes(), "in.csv", options).unwrap_err();
         assert_eq!(e.line, Some(7));
         assert!(e.to_string().contains("gap of 1.0000 s"), "{e}");
+    }
+
+    #[test]
+    fn a_missing_column_names_the_header_line_after_comments() {
+        let e = parse("# a comment\n# another\nflight,t,x,y\na,0,1,2\n").unwrap_err();
+        assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("z")), "{e}");
+        let e = parse("flight,t,x,y").unwrap_err();
+        assert_eq!((e.line, e.column.as_deref()), (Some(1), Some("z")), "{e}");
     }
 
     #[test]
