@@ -1,14 +1,12 @@
 //! `mothnav defaults` prints a scenario that loads back as exactly the defaults.
 
 use mothnav_harness::scenario::Scenario;
-use std::process::Command;
+mod common;
+use common::mothnav;
 
 #[test]
 fn defaults_print_a_loadable_scenario_equal_to_the_defaults() {
-    let out = Command::new(env!("CARGO_BIN_EXE_mothnav"))
-        .arg("defaults")
-        .output()
-        .expect("run mothnav");
+    let out = mothnav(&["defaults"]);
     assert!(
         out.status.success(),
         "{}",

@@ -2,14 +2,9 @@
 //! refused with a located error and no output.
 
 use std::path::Path;
-use std::process::Command;
 
-fn mothnav(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_mothnav"))
-        .args(args)
-        .output()
-        .expect("mothnav runs")
-}
+mod common;
+use common::mothnav;
 
 /// Flight `a` (undisturbed) and `b` (disturbed) along the x axis, 0.1 s apart.
 const TRACKS: &str = "flight,t,x,y,z,condition

@@ -3,28 +3,13 @@
 
 use std::fmt::Write as _;
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn mothnav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mothnav"))
-        .args(args)
-        .output()
-        .expect("run mothnav")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{mothnav, stderr, write_config};
 
 /// A short, fast scenario: 3 s flights, little warm-up.
 fn write_short_config(dir: &Path) -> String {
-    let path = dir.join("short.toml");
-    std::fs::write(
-        &path,
-        "[puffs]\nwarmup = 5.0\n\n[flight]\ntime_limit = 3.0\n",
-    )
-    .unwrap();
-    path.to_str().unwrap().to_string()
+    write_config(dir, "[puffs]\nwarmup = 5.0\n\n[flight]\ntime_limit = 3.0\n")
 }
 
 /// Two 2 s flights at 50 Hz from (2, 0, 0) upwind with a crosswind wobble.

@@ -5,14 +5,10 @@ use mothnav_harness::segment::Label;
 use mothnav_harness::segment::synthetic::SyntheticTrack;
 use std::fmt::Write as _;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn mothnav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mothnav"))
-        .args(args)
-        .output()
-        .expect("run mothnav")
-}
+mod common;
+use common::mothnav;
 
 /// Two synthetic surge/cast flights (75 Hz) with a ground-truth phase column and an extra one.
 fn good_tracks() -> String {

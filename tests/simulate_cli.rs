@@ -1,28 +1,16 @@
 //! The `simulate` and `compete` commands end to end: files, headers, errors.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn mothnav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mothnav"))
-        .args(args)
-        .output()
-        .expect("run mothnav")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{mothnav, stderr, write_config};
 
 /// A scenario with short flights so the tests run quickly.
 fn write_short_config(dir: &Path) -> String {
-    let path = dir.join("short.toml");
-    std::fs::write(
-        &path,
+    write_config(
+        dir,
         "[puffs]\nwarmup = 9.0\n\n[flight]\ntime_limit = 3.0\nflights_per_plume = 2\n",
     )
-    .unwrap();
-    path.to_str().unwrap().to_string()
 }
 
 #[test]

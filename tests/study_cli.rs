@@ -2,14 +2,9 @@
 //! PNG and SVG, the report judges every claim, and bad input writes nothing.
 
 use std::path::Path;
-use std::process::Command;
 
-fn mothnav(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_mothnav"))
-        .args(args)
-        .output()
-        .expect("mothnav runs")
-}
+mod common;
+use common::mothnav;
 
 fn check_png(path: &Path) {
     let bytes = std::fs::read(path).unwrap();
