@@ -418,7 +418,7 @@ pub fn study_markdown(r: &StudyResults) -> String {
     figure_link(
         &mut s,
         "flight_undisturbed",
-        "Paper Fig. 3: the first undisturbed flight, top and side view, coloured by the segmentation's labels",
+        "Paper Fig. 3: an undisturbed flight that reached the source after casting, top and side view, coloured by the segmentation's labels",
     );
     figure_link(
         &mut s,
@@ -428,7 +428,7 @@ pub fn study_markdown(r: &StudyResults) -> String {
     figure_link(
         &mut s,
         "flight_disturbed",
-        "The first disturbed flight (cylinder in grey)",
+        "A disturbed flight that reached the source after casting (cylinder in grey)",
     );
     figure_link(
         &mut s,

@@ -243,7 +243,8 @@ pub fn run(cfg: &StudyConfig, bar: BarFactory<'_>) -> Result<StudyResults, Study
             .map_err(StudyError::Segment)?;
         b.finish_and_clear();
         segmentation.push(segmentation_score(condition, &labels, &paper));
-        if let (Some(t), Some(l)) = (tracks.first(), labels.first()) {
+        let shown = example_flight(&tracks, &reached);
+        if let (Some(t), Some(l)) = (tracks.get(shown), labels.get(shown)) {
             examples.extend(example_figures(t, l, condition, &cfg.scenario));
         }
         // EER, like the paper's, is over successful flights only: its 57 measured flights all
@@ -397,6 +398,29 @@ pub fn stage_outputs(r: &StudyResults, stage: &mut Staged) -> std::io::Result<()
         fig.stage(stage, "figures")?;
     }
     Ok(())
+}
+
+/// The flight Fig. 3 shows: like the paper's example, one that reached the source and both
+/// surged and cast (at least a fifth of its samples casting, by the simulator's phases); failing
+/// that the first successful flight, failing that the first.
+fn example_flight(tracks: &[Track], reached: &[bool]) -> usize {
+    let casts_enough = |t: &Track| {
+        t.phase.as_ref().is_some_and(|p| {
+            let casting = p.iter().filter(|&&x| x == Phase::Explore).count();
+            5 * casting >= p.len()
+        })
+    };
+    let successful = || {
+        tracks
+            .iter()
+            .zip(reached)
+            .enumerate()
+            .filter(|(_, (_, r))| **r)
+    };
+    successful()
+        .find(|(_, (t, _))| casts_enough(t))
+        .or_else(|| successful().next())
+        .map_or(0, |(i, _)| i)
 }
 
 fn outcome_counts(condition: Condition, records: &[FlightRecord]) -> ConditionFlights {
