@@ -111,13 +111,7 @@ impl Figure for EerHistogram {
                         PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2))
                     });
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .label_font(text(16))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()?;
+            super::draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 16)?;
         }
         Ok(())
     }

@@ -169,6 +169,22 @@ pub fn phase_colour(phase: Phase) -> RGBColor {
     }
 }
 
+/// Draws the chart's series legend in the house style: a white, black-bordered box at
+/// `position` with text of `size` px.
+pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    size: u32,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font(text(size))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+}
+
 /// Text style of a given pixel size in the figure font.
 pub(crate) fn text(size: u32) -> TextStyle<'static> {
     (FONT, size).into_font().into()
