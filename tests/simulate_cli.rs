@@ -40,11 +40,15 @@ fn simulate_writes_tracks_flights_and_a_reloadable_scenario() {
     let mut lines = tracks.lines();
     assert_eq!(lines.next(), Some("flight,t,x,y,z,vx,vy,vz,phase,odor"));
     let first: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(
-        &first[..5],
-        ["0", "0.0000", "2.00000", "0.00000", "0.00000"],
-        "starts at the release point"
-    );
+    assert_eq!(&first[..2], ["0", "0.0000"]);
+    // Inside the default release cage: 0.1 m each way around (2, 0, 0).
+    for (axis, centre) in [2.0, 0.0, 0.0].iter().enumerate() {
+        let v: f64 = first[2 + axis].parse().unwrap();
+        assert!(
+            (v - centre).abs() <= 0.05,
+            "starts in the release cage: {first:?}"
+        );
+    }
     assert_eq!(
         &first[5..8],
         ["0.0000", "0.0000", "0.0000"],

@@ -199,6 +199,21 @@ fn small_study_runs_end_to_end() {
         let text = std::fs::read_to_string(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
         assert!(text.lines().count() >= 2, "{f} is empty");
     }
+    // Every flight in its own plume realisation, stated per condition.
+    for condition in ["undisturbed", "disturbed"] {
+        let line = format!("- {condition}: plume realisations: 6 (6 flights)");
+        assert!(report.contains(&line), "no `{line}` in the report");
+    }
+    let shape = std::fs::read_to_string(out.join("flight_shape.csv")).unwrap();
+    let mut rows = shape.lines();
+    assert_eq!(
+        rows.next(),
+        Some(
+            "condition,flights,duration_median_s,ground_speed_median_m_s,straightness_median,crosswind_range_median_m,vertical_range_median_m,casts_median,position_share_x,position_share_y,position_share_z"
+        )
+    );
+    let conditions: Vec<&str> = rows.filter_map(|l| l.split(',').next()).collect();
+    assert_eq!(conditions, ["undisturbed", "disturbed"]);
     // Six flights per condition: every one that reached the source (the report's Flights table
     // says how many) has a per-flight EER row, and no other does.
     let flights = std::fs::read_to_string(out.join("flight_eer.csv")).unwrap();

@@ -142,7 +142,9 @@ pub const JOIN_TOLERANCE_S: f64 = 1e-3;
 
 /// Joins per-flight labels to tracks on flight and time. Every label must match a sample of a
 /// track of the same flight (within [`JOIN_TOLERANCE_S`]), else the error names the label's line;
-/// track samples without a label (e.g. `wait`) are left out. The condition comes from the track,
+/// track samples without a label are left out, and so are labels of samples the track's own
+/// `phase` column marks `wait` (before the first detection, where EER is undefined: a segmenter
+/// labels every sample). The condition comes from the track,
 /// or `fallback` when the track has none (an error naming the flight if neither is known).
 pub fn join_labels(
     tracks: &[Track],
@@ -183,7 +185,13 @@ pub fn join_labels(
                 });
             match nearest {
                 Some(i) if (track.t[i] - row.t).abs() <= JOIN_TOLERANCE_S => {
-                    samples.push((norm(track.pos[i]), row.label))
+                    let waiting = track
+                        .phase
+                        .as_ref()
+                        .is_some_and(|p| p[i] == mothnav_navigator::Phase::Wait);
+                    if !waiting {
+                        samples.push((norm(track.pos[i]), row.label));
+                    }
                 }
                 _ => {
                     return Err(err(
@@ -244,6 +252,33 @@ fn norm(p: [f64; 3]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn labels_of_samples_the_track_marks_wait_are_left_out() {
+        use mothnav_navigator::Phase::{Exploit, Explore, Wait};
+        let track = Track {
+            flight: "a".into(),
+            condition: Some(Condition::Undisturbed),
+            t: vec![0.0, 0.1, 0.2, 0.3],
+            pos: vec![
+                [4.0, 0.0, 0.0],
+                [3.0, 0.0, 0.0],
+                [2.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+            ],
+            vel: None,
+            phase: Some(vec![Wait, Wait, Exploit, Explore]),
+            odor: None,
+        };
+        let text = "flight,t,phase\na,0,explore\na,0.1,explore\na,0.2,exploit\na,0.3,explore\n";
+        let labels = parse_labels_csv(text.as_bytes(), "l.csv").unwrap();
+        let joined = join_labels(&[track], "t.csv", &labels, "l.csv", None).unwrap();
+        // The segmenter's labels of the two wait samples are dropped; the others keep theirs.
+        assert_eq!(
+            joined[0].samples,
+            [(2.0, Label::Exploit), (1.0, Label::Explore)]
+        );
+    }
 
     #[test]
     fn labels_errors_name_the_header_line_after_comments_and_the_bad_value() {

@@ -23,7 +23,8 @@
 //! 4. **flights** — [`flight`], [`runner`], [`compete`]; [`scenario`] only aggregates, loads
 //!    and validates the settings of the layers above.
 //! 5. **analysis** — segmentation ([`segment`]), the fit to measured flights ([`fit`]), the
-//!    exploration rate ([`eer`]), the plume measured by stationary probes ([`plume_stats`]).
+//!    exploration rate ([`eer`]), the plume measured by stationary probes ([`plume_stats`]), the
+//!    shape of flights ([`shape`]).
 //! 6. **presentation** — [`figures`], the whole study ([`study`]) and its report and output
 //!    directory ([`study_report`], which uses the study, not the reverse).
 //!
@@ -62,6 +63,7 @@ pub mod eer;
 pub mod fit;
 pub mod plume_stats;
 pub mod segment;
+pub mod shape;
 
 // 6. presentation
 pub mod figures;

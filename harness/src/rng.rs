@@ -28,6 +28,8 @@ pub enum Domain {
     Fit = 6,
     /// Cross-validation folds and other statistics.
     Stats = 7,
+    /// A flight's take-off point inside the release cage.
+    Release = 8,
 }
 
 /// SplitMix64 finaliser: a bijective 64-bit mix with good avalanche.

@@ -5,7 +5,9 @@
 //! navigators stepped together in one plume with one batch concentration query per tick — as
 //! MothPy does. `flights_per_plume = 1` gives every flight its own plume. Flight `i`'s navigator
 //! and sensor use stream index `i` whatever the grouping, and groups run in parallel (rayon) but
-//! are collected in index order, so the output is identical for any thread count.
+//! are collected in index order, so the output is identical for any thread count. Flights take
+//! off from the scenario's release cage, each at its own point ([`simulate`]), or all from one
+//! given point ([`simulate_from`]).
 
 use crate::condition::Condition;
 use crate::error::ScenarioError;
@@ -15,7 +17,17 @@ use crate::progress::Progress;
 use crate::scenario::Scenario;
 use rayon::prelude::*;
 
-/// Simulates `flights` flights released at the scenario's release point in `condition`.
+/// Where the flights of a run take off.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Release {
+    /// Each flight at its own point of the scenario's release cage
+    /// ([`crate::flight::FlightConfig::takeoff_point`]).
+    Cage,
+    /// Every flight at this point (m, source-centred frame).
+    At([f64; 3]),
+}
+
+/// Simulates `flights` flights released from the scenario's release cage in `condition`.
 ///
 /// `scenario` must have passed [`Scenario::validate`]; its flight and sensor settings are
 /// checked here (errors name the key). `progress` advances by one per finished flight.
@@ -26,18 +38,12 @@ pub fn simulate(
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<Vec<FlightRecord>, ScenarioError> {
-    simulate_from(
-        scenario,
-        condition,
-        scenario.flight.release,
-        flights,
-        seed,
-        progress,
-    )
+    validate_flight(scenario)?;
+    run(scenario, condition, Release::Cage, flights, seed, progress)
 }
 
-/// As [`simulate`], but every flight starts at rest at `release` (m, source-centred frame),
-/// e.g. the first point of a measured flight.
+/// As [`simulate`], but every flight starts at rest exactly at `release` (m, source-centred
+/// frame), e.g. the first point of a measured flight.
 pub fn simulate_from(
     scenario: &Scenario,
     condition: Condition,
@@ -53,6 +59,31 @@ pub fn simulate_from(
             message: format!("release point {release:?} m is outside the tunnel"),
         });
     }
+    run(
+        scenario,
+        condition,
+        Release::At(release),
+        flights,
+        seed,
+        progress,
+    )
+}
+
+/// The plume realisation flight `index` flies in: flights are grouped by
+/// `flight.flights_per_plume` in index order (module docs).
+pub fn plume_realisation(scenario: &Scenario, index: usize) -> u64 {
+    (index / scenario.flight.flights_per_plume.max(1)) as u64
+}
+
+/// Flies the flights in their plume groups, in parallel, collected in index order.
+fn run(
+    scenario: &Scenario,
+    condition: Condition,
+    release: Release,
+    flights: usize,
+    seed: u64,
+    progress: &dyn Progress,
+) -> Result<Vec<FlightRecord>, ScenarioError> {
     let per_plume = scenario.flight.flights_per_plume.max(1);
     let groups: Vec<usize> = (0..flights.div_ceil(per_plume)).collect();
     let results: Vec<Result<Vec<FlightRecord>, ScenarioError>> = groups
@@ -88,14 +119,20 @@ pub fn validate_flight(scenario: &Scenario) -> Result<(), ScenarioError> {
 fn fly_group(
     scenario: &Scenario,
     condition: Condition,
-    release: [f64; 3],
+    release: Release,
     seed: u64,
     realisation: u64,
     indices: std::ops::Range<usize>,
     progress: &dyn Progress,
 ) -> Result<Vec<FlightRecord>, ScenarioError> {
     let mut flights: Vec<Flight> = indices
-        .map(|i| Flight::new(&scenario.flight_setup(), condition, release, seed, i))
+        .map(|i| {
+            let takeoff = match release {
+                Release::Cage => scenario.flight.takeoff_point(seed, i),
+                Release::At(p) => p,
+            };
+            Flight::new(&scenario.flight_setup(), condition, takeoff, seed, i)
+        })
         .collect::<Result<_, _>>()?;
     let mut plume = Plume::new(&scenario.plume_setup(), condition, seed, realisation);
     fly_together(&mut plume, &mut flights, u64::MAX, progress);
@@ -222,6 +259,50 @@ mod tests {
         b.flight.flights_per_plume = 3;
         let shared = simulate(&b, Condition::Undisturbed, 3, 7, &()).unwrap();
         assert_eq!(own[0].track, shared[0].track);
+    }
+
+    #[test]
+    fn flights_take_off_inside_the_release_cage_each_at_its_own_point() {
+        let mut s = short_scenario();
+        s.flight.release_cage = [0.2, 0.1, 0.04];
+        let (centre, cage) = (s.flight.release, s.flight.release_cage);
+        let starts: Vec<[f64; 3]> = simulate(&s, Condition::Undisturbed, 20, 9, &())
+            .unwrap()
+            .iter()
+            .map(|r| r.track.pos[0])
+            .collect();
+        for a in 0..3 {
+            let along: Vec<f64> = starts.iter().map(|p| p[a] - centre[a]).collect();
+            assert!(along.iter().all(|d| d.abs() <= 0.5 * cage[a]), "{along:?}");
+            // 20 uniform draws span on average 19/21 of the edge; below 0.6 has odds ≈ 1e-3.
+            let lo = along.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = along.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            assert!(hi - lo > 0.6 * cage[a], "axis {a}: {along:?}");
+        }
+        // The take-off point is the flight's own: flight 3 starts at the same point in a run of
+        // 5 flights, and a zero cage releases every flight exactly at the centre.
+        let five = simulate(&s, Condition::Undisturbed, 5, 9, &()).unwrap();
+        assert_eq!(five[3].track.pos[0], starts[3]);
+        s.flight.release_cage = [0.0; 3];
+        let exact = simulate(&s, Condition::Undisturbed, 3, 9, &()).unwrap();
+        assert!(exact.iter().all(|r| r.track.pos[0] == centre));
+        // A given release point (a measured flight's first point) is used exactly.
+        s.flight.release_cage = [0.2; 3];
+        let from = simulate_from(&s, Condition::Undisturbed, [1.5, 0.1, 0.0], 3, 9, &()).unwrap();
+        assert!(from.iter().all(|r| r.track.pos[0] == [1.5, 0.1, 0.0]));
+    }
+
+    #[test]
+    fn plume_realisations_follow_the_grouping() {
+        let mut s = Scenario::default();
+        assert_eq!(
+            plume_realisation(&s, 7),
+            7,
+            "the default: one plume per flight"
+        );
+        s.flight.flights_per_plume = 3;
+        let groups: Vec<u64> = (0..7).map(|i| plume_realisation(&s, i)).collect();
+        assert_eq!(groups, [0, 0, 0, 1, 1, 1, 2]);
     }
 
     #[test]

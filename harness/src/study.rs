@@ -1,8 +1,13 @@
 //! The whole paper in one run: simulate both conditions, segment and score, EER, the ablation
 //! fit, the strategy competition, figures and the report.
 //!
+//! Every flight of the study flies in its own plume realisation with its own sensor noise and
+//! take-off point in the release cage (`flight.flights_per_plume` is set to 1 whatever the
+//! scenario says), so flights are independent replicates for the statistical tests.
+//!
 //! Stages (each reporting progress through the caller's factory):
-//! 1. **Simulate** `flights` flights per condition from the scenario (streams from `seed`).
+//! 1. **Simulate** `flights` flights per condition from the scenario (streams from `seed`), and
+//!    measure the shape of the successful ones ([`crate::shape`]).
 //! 2. **Segment** every flight with the exact solver and the default model-selection rule (its
 //!    labels feed the EER), and again with the paper's elbow rule; score both against the
 //!    simulator's ground-truth phases.
@@ -33,6 +38,7 @@ use crate::segment::accuracy::Score;
 use crate::segment::batch::{FlightError, FlightLabels, segment_tracks};
 use crate::segment::select::Rule;
 use crate::segment::{SegmentConfig, Solver};
+use crate::shape::ShapeSummary;
 use crate::tracks::Track;
 use mothnav_navigator::Phase;
 
@@ -168,6 +174,8 @@ pub struct ConditionFlights {
     pub reached: usize,
     /// Mean duration, s.
     pub mean_duration_s: f64,
+    /// Distinct plume realisations the flights flew in.
+    pub plume_realisations: usize,
 }
 
 /// Everything a study computes.
@@ -179,6 +187,12 @@ pub struct StudyResults {
     pub seed: u64,
     /// Per-condition flight outcomes.
     pub outcomes: Vec<ConditionFlights>,
+    /// Per-condition shape of the flights that reached the source.
+    pub shapes: Vec<ShapeSummary>,
+    /// Centre of the release cage, m.
+    pub release: [f64; 3],
+    /// Size of the release cage, m.
+    pub release_cage: [f64; 3],
     /// Per-condition segmentation scores.
     pub segmentation: Vec<ConditionSegmentation>,
     /// Segmentation rule used.
@@ -240,18 +254,22 @@ pub fn run(cfg: &StudyConfig, progress: ProgressFactory<'_>) -> Result<StudyResu
     cfg.validate()
         .map_err(|e| StudyError::Config(Box::new(e)))?;
     let rule = Rule::default();
+    let mut scenario = cfg.scenario.clone();
+    scenario.flight.flights_per_plume = 1;
+    let scenario = &scenario;
 
     // 1–2. Simulate and segment each condition.
     let mut outcomes = Vec::new();
+    let mut shapes = Vec::new();
     let mut segmentation = Vec::new();
     let mut truth_flights = Vec::new();
     let mut seg_flights = Vec::new();
     let mut examples = Vec::new();
     for condition in Condition::ALL {
         let b = progress(&format!("simulate {condition}"), cfg.flights as u64);
-        let records = runner::simulate(&cfg.scenario, condition, cfg.flights, cfg.seed, &*b)?;
+        let records = runner::simulate(scenario, condition, cfg.flights, cfg.seed, &*b)?;
         drop(b);
-        outcomes.push(outcome_counts(condition, &records));
+        outcomes.push(outcome_counts(scenario, condition, &records));
         let reached: Vec<bool> = records
             .iter()
             .map(|r| r.outcome == Outcome::Source)
@@ -273,24 +291,36 @@ pub fn run(cfg: &StudyConfig, progress: ProgressFactory<'_>) -> Result<StudyResu
         let paper = segment_tracks(&tracks, &cfg.segment, Solver::Exact, Rule::Elbow, cfg.seed)?;
         drop(b);
         segmentation.push(segmentation_score(condition, &labels, &paper));
+        let successful: Vec<&Track> = tracks
+            .iter()
+            .zip(&reached)
+            .filter_map(|(t, r)| r.then_some(t))
+            .collect();
+        shapes.push(ShapeSummary::of(condition, &successful));
         let shown = example_flight(&tracks, &reached);
         if let (Some(t), Some(l)) = (tracks.get(shown), labels.get(shown)) {
-            examples.extend(example_figures(t, l, condition, &cfg.scenario));
+            examples.extend(example_figures(t, l, condition, scenario));
         }
         // EER, like the paper's, is over successful flights only: its 57 measured flights all
         // reached the female, and a flight that casts until the time limit is another behaviour.
+        // The EER's definition leaves `wait` samples out: the segmenter labels every sample,
+        // so its labels of the samples before the first detection are dropped here.
         for ((t, l), _) in tracks
             .iter()
             .zip(&labels)
             .zip(&reached)
             .filter(|(_, reached)| **reached)
         {
-            let predicted = l.segmentation.labels.iter().map(|&x| Some(x));
+            let Some(phase) = &t.phase else { continue };
+            let predicted = l
+                .segmentation
+                .labels
+                .iter()
+                .zip(phase)
+                .map(|(&x, &p)| (p != Phase::Wait).then_some(x));
             seg_flights.push(LabelledFlight::new(&t.flight, condition, &t.pos, predicted));
-            if let Some(phase) = &t.phase {
-                let truth = phase.iter().map(|&p| Label::of_phase(p));
-                truth_flights.push(LabelledFlight::new(&t.flight, condition, &t.pos, truth));
-            }
+            let truth = phase.iter().map(|&p| Label::of_phase(p));
+            truth_flights.push(LabelledFlight::new(&t.flight, condition, &t.pos, truth));
         }
     }
 
@@ -304,7 +334,10 @@ pub fn run(cfg: &StudyConfig, progress: ProgressFactory<'_>) -> Result<StudyResu
             m.clone(),
             "the measured-data file given with --measured".to_string(),
         ),
-        None => (held_out_flights(cfg, progress)?, held_out_description(cfg)),
+        None => (
+            held_out_flights(cfg, scenario, progress)?,
+            held_out_description(cfg),
+        ),
     };
     let options = FitOptions {
         runs: cfg.fit_runs,
@@ -312,9 +345,9 @@ pub fn run(cfg: &StudyConfig, progress: ProgressFactory<'_>) -> Result<StudyResu
         ..FitOptions::default()
     };
     let b = progress("ablation fit (measured flights)", measured.len() as u64);
-    let fits = fit_flights(&measured, &cfg.scenario, &options, &*b)?;
+    let fits = fit_flights(&measured, scenario, &options, &*b)?;
     drop(b);
-    let fit_report = Report::new(&fits, &measured, cfg.scenario.dt);
+    let fit_report = Report::new(&fits, &measured, scenario.dt);
 
     // 5. Competition.
     let compete_seed = cfg.compete_options().seed;
@@ -322,7 +355,7 @@ pub fn run(cfg: &StudyConfig, progress: ProgressFactory<'_>) -> Result<StudyResu
         * mothnav_navigator::Preset::ALL.len()
         * cfg.compete_flights) as u64;
     let b = progress("strategy competition", cells);
-    let compete = compete::compete(&cfg.scenario, &cfg.compete_options(), &*b)?;
+    let compete = compete::compete(scenario, &cfg.compete_options(), &*b)?;
     drop(b);
 
     // 6. Figures.
@@ -338,9 +371,7 @@ pub fn run(cfg: &StudyConfig, progress: ProgressFactory<'_>) -> Result<StudyResu
     }
     for condition in Condition::ALL {
         figs.push(figures::render(&plume_figure(
-            &cfg.scenario,
-            condition,
-            cfg.seed,
+            scenario, condition, cfg.seed,
         ))?);
     }
     figs.push(figures::render(&competition_figure(&compete))?);
@@ -350,6 +381,9 @@ pub fn run(cfg: &StudyConfig, progress: ProgressFactory<'_>) -> Result<StudyResu
         flights: cfg.flights,
         seed: cfg.seed,
         outcomes,
+        shapes,
+        release: scenario.flight.release,
+        release_cage: scenario.flight.release_cage,
         segmentation,
         rule,
         eer,
@@ -387,18 +421,27 @@ fn example_flight(tracks: &[Track], reached: &[bool]) -> usize {
         .map_or(0, |(i, _)| i)
 }
 
-fn outcome_counts(condition: Condition, records: &[FlightRecord]) -> ConditionFlights {
+fn outcome_counts(
+    scenario: &Scenario,
+    condition: Condition,
+    records: &[FlightRecord],
+) -> ConditionFlights {
     let reached = records
         .iter()
         .filter(|r| r.outcome == Outcome::Source)
         .count();
     let mean_duration_s =
         records.iter().map(|r| r.duration_s).sum::<f64>() / records.len().max(1) as f64;
+    let realisations: std::collections::BTreeSet<u64> = records
+        .iter()
+        .map(|r| runner::plume_realisation(scenario, r.index))
+        .collect();
     ConditionFlights {
         condition,
         flights: records.len(),
         reached,
         mean_duration_s,
+        plume_realisations: realisations.len(),
     }
 }
 
@@ -430,9 +473,10 @@ fn segmentation_score(
 /// Four times as many are simulated; only if none of them succeeds are failures used.
 fn held_out_flights(
     cfg: &StudyConfig,
+    base: &Scenario,
     progress: ProgressFactory<'_>,
 ) -> Result<Vec<Track>, StudyError> {
-    let scenario = held_out_scenario(&cfg.scenario);
+    let scenario = held_out_scenario(base);
     let seed = cfg.seed.wrapping_add(1);
     let mut out = Vec::new();
     for condition in Condition::ALL {

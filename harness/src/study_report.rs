@@ -11,6 +11,7 @@ use crate::fit::metrics::Axes;
 use crate::fit::tables::{Report, write_fit_csv};
 use crate::output::Staged;
 use crate::segment::accuracy::Score;
+use crate::shape::{self, ShapeSummary};
 use crate::stats::rank::{TestResult, format_p};
 use crate::study::{ConditionSegmentation, StudyResults};
 use std::fmt::Write;
@@ -204,15 +205,27 @@ pub fn eer_markdown(a: &EerAnalysis) -> String {
             opt(c.far_eer),
             c.far_minus_near
                 .map_or("–".into(), |(m, _)| format!("{m:+.3}")),
-            test_text(c.far_near_test.as_ref()),
+            c.far_minus_near.map_or_else(
+                || test_text(None),
+                |(_, n)| format!("{} (n = {n})", test_text(c.far_near_test.as_ref()))
+            ),
             c.spearman_rho.map_or("–".into(), |r| format!("{r:.2}")),
         );
     }
+    let sizes = |f: fn(&eer::ConditionSummary) -> usize| {
+        a.conditions
+            .iter()
+            .map(|c| format!("{} {}", c.condition, f(c)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     let _ = writeln!(
         s,
-        "\nBetween conditions (two-sided Mann–Whitney U, undisturbed vs disturbed): per-flight mean EER {}; near-source EER {}.",
+        "\nBetween conditions (two-sided Mann–Whitney U, undisturbed vs disturbed; one value per flight, each flight in its own plume realisation): per-flight mean EER {} (n: {}); near-source EER {} (n: {}).",
         test_text(a.mean_eer_test.as_ref()),
-        test_text(a.near_eer_test.as_ref())
+        sizes(|c| c.n_flights),
+        test_text(a.near_eer_test.as_ref()),
+        sizes(|c| c.near_eer.map_or(0, |v| v.1)),
     );
     s
 }
@@ -356,6 +369,54 @@ pub fn study_claims(r: &StudyResults) -> Vec<Claim> {
     ]
 }
 
+/// `[dx, dy, dz]` as `dx × dy × dz`.
+fn format_cage(cage: [f64; 3]) -> String {
+    cage.map(|v| format!("{v}")).join(" × ")
+}
+
+/// The flight-shape section: per condition, the medians over the flights that reached the
+/// source, beside the measured references.
+pub fn flight_shape_markdown(shapes: &[ShapeSummary]) -> String {
+    let mut s = String::from("### Flight shape (flights that reached the source)\n\n");
+    let _ = writeln!(
+        s,
+        "Per flight, from take-off (the first sample out of `wait`): duration; ground speed = path length / duration; straightness = net displacement / path length (1 = a straight line); crosswind (y) and vertical (z) range = max − min; casts = crosswind reversals, the turning points of y(t) after which the track moves back across the wind by at least {} m (a zigzag of n legs has n − 1). Medians over flights. Position shares: each axis' share of the positional variance (PCA of the pooled within-flight covariance, as the fit's PCA).\n",
+        shape::REVERSAL_MIN_M
+    );
+    let _ = writeln!(
+        s,
+        "| condition | flights | duration (s) | ground speed (m/s) | straightness | crosswind range (m) | vertical range (m) | casts | position share x / y / z |\n|---|---|---|---|---|---|---|---|---|"
+    );
+    let f = |v: Option<f64>, p: usize| v.map_or("–".into(), |v| format!("{v:.p$}"));
+    let share = |v: Option<[f64; 3]>| {
+        v.map_or("–".into(), |v| {
+            v.map(|x| format!("{:.0} %", 100.0 * x)).join(" / ")
+        })
+    };
+    for r in shapes {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            r.condition,
+            r.flights,
+            f(r.duration_median_s, 2),
+            f(r.ground_speed_median_m_s, 3),
+            f(r.straightness_median, 3),
+            f(r.crosswind_range_median_m, 3),
+            f(r.vertical_range_median_m, 3),
+            f(r.casts_median, 1),
+            share(r.position_share),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "| measured (reference) | | | | ≈ {} (*Manduca sexta*, 0.25 m/s; issue 10's reference) | | | | {} (the paper's 57 flights) |",
+        shape::MANDUCA_STRAIGHTNESS,
+        share(Some(shape::PAPER_POSITION_SHARE))
+    );
+    s
+}
+
 /// Markdown headings of a sub-report demoted by two levels (`# ` → `### `).
 fn demote(md: &str) -> String {
     md.lines()
@@ -404,7 +465,9 @@ pub fn study_markdown(r: &StudyResults) -> String {
 
     let _ = writeln!(
         s,
-        "\n## Flights\n\n| condition | flights | reached the source | mean duration (s) |\n|---|---|---|---|"
+        "\n## Flights\n\nEvery flight flies in its own plume realisation, with its own sensor noise and take-off point (uniform in a release cage of {} m around {:?} m), so the flights are independent replicates.\n\n| condition | flights | reached the source | mean duration (s) |\n|---|---|---|---|",
+        format_cage(r.release_cage),
+        r.release
     );
     for o in &r.outcomes {
         let _ = writeln!(
@@ -417,6 +480,16 @@ pub fn study_markdown(r: &StudyResults) -> String {
             o.mean_duration_s
         );
     }
+    s.push('\n');
+    for o in &r.outcomes {
+        let _ = writeln!(
+            s,
+            "- {}: plume realisations: {} ({} flights)",
+            o.condition, o.plume_realisations, o.flights
+        );
+    }
+    s.push('\n');
+    s.push_str(&flight_shape_markdown(&r.shapes));
     s.push('\n');
     figure_link(
         &mut s,
@@ -516,6 +589,16 @@ pub fn study_markdown(r: &StudyResults) -> String {
         s.push_str(&demote(&part));
         s.push('\n');
     }
+    let measured = {
+        let mut names: Vec<&str> = r.fits.iter().map(|f| f.flight.as_str()).collect();
+        names.sort_unstable();
+        names.dedup();
+        names.len()
+    };
+    let _ = writeln!(
+        s,
+        "Each Anderson–Darling sample has n = {measured} values, one per measured flight; every run of a mean route flies in its own plume realisation.\n"
+    );
 
     let _ = writeln!(
         s,
@@ -542,7 +625,7 @@ pub fn study_markdown(r: &StudyResults) -> String {
 
     let _ = writeln!(
         s,
-        "## Files\n\n`eer.csv` (segmentation labels) and `eer_truth.csv` (ground truth): `condition,distance_m,eer_mean,eer_std,n_flights`; `flight_eer.csv`: per-flight mean/near/far EER; `segmentation.csv`; `fit.csv`, `table1.csv`, `table2.csv`, `anderson_darling.csv`, `pca.csv`; `compete.csv`; `figures/*.png|svg`."
+        "## Files\n\n`eer.csv` (segmentation labels) and `eer_truth.csv` (ground truth): `condition,distance_m,eer_mean,eer_std,n_flights`; `flight_eer.csv`: per-flight mean/near/far EER; `flight_shape.csv`: the flight-shape table; `segmentation.csv`; `fit.csv`, `table1.csv`, `table2.csv`, `anderson_darling.csv`, `pca.csv`; `compete.csv`; `figures/*.png|svg`."
     );
     s
 }
@@ -555,6 +638,7 @@ pub fn stage_outputs(r: &StudyResults, stage: &mut Staged) -> std::io::Result<()
     stage.write_with("flight_eer.csv", |w| {
         eer::write_flights_csv(w, &r.eer.flights)
     })?;
+    stage.write_with("flight_shape.csv", |w| shape::write_csv(w, &r.shapes))?;
     stage.write_with("segmentation.csv", |w| {
         writeln!(
             w,

@@ -11,8 +11,11 @@
 //! into the paper's tables, Anderson–Darling tests and the PCA of the measured tracks.
 //!
 //! Randomness: measured flight `f` uses the runner seed `stream_key(seed, Fit, f)` for every
-//! configuration, so the configurations of one flight fly in the same plume realisations
-//! (common random numbers: their differences are the models', not the plumes'). Flights are
+//! configuration, and every run of a mean route flies in its own plume realisation with its own
+//! sensor noise (`flight.flights_per_plume` is set to 1 whatever the base scenario says), so a
+//! mean route averages independent runs; run `i` of every configuration flies in the same
+//! realisation `i` (common random numbers: the configurations' differences are the models', not
+//! the plumes'). Flights are
 //! fitted in parallel and collected in order: the result does not depend on the thread count.
 
 pub mod configs;
@@ -187,7 +190,8 @@ fn fit_one(
         let route = match routes.entry(config.model) {
             Entry::Occupied(e) => e.into_mut(),
             Entry::Vacant(e) => {
-                let scenario = config.model.scenario(base);
+                let mut scenario = config.model.scenario(base);
+                scenario.flight.flights_per_plume = 1;
                 let runs = simulate_from(
                     &scenario,
                     condition,
