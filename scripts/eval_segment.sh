@@ -1,7 +1,10 @@
 #!/bin/sh
-# Segmentation accuracy on simulated flights (issue 4): the README's table.
-# Usage: scripts/eval_segment.sh [FLIGHTS_PER_CONDITION] [SEED]   (defaults 1000, 2)
+# Segmentation and detector accuracy on simulated flights (issues 4 and 10): the README's
+# segmentation table (tuned on one seed, reported on another) and generalisation table.
+# Usage: scripts/eval_segment.sh [FLIGHTS_PER_CONDITION] [GENERALISE_FLIGHTS] [TUNE_SEED] [SEED]
+#        (defaults 300, 150, 11, 12; the study runs on seeds 1-3, never tuned on)
 set -eu
 cd "$(dirname "$0")/.."
 exec cargo run --release --example eval_segment -- \
-    --flights "${1:-1000}" --seed "${2:-2}" --solvers exact,ga --min-segment 0.25
+    --flights "${1:-300}" --generalise-flights "${2:-150}" \
+    --tune-seed "${3:-11}" --seed "${4:-12}" --solvers exact,ga --noise-mm 0,2

@@ -125,6 +125,25 @@ pub fn evaluate_tracks(
         .collect()
 }
 
+/// `track` with independent Gaussian noise of standard deviation `sigma_m` added to every
+/// coordinate of every position (a stand-in for a tracker's error), from `rng`; velocities, if
+/// any, are dropped (they no longer match the positions).
+pub fn with_position_noise(track: &Track, sigma_m: f64, rng: &mut crate::rng::Rng) -> Track {
+    use rand_distr::{Distribution, Normal};
+    let mut noisy = track.clone();
+    noisy.vel = None;
+    if let Ok(noise) = Normal::new(0.0, sigma_m)
+        && sigma_m > 0.0
+    {
+        for p in &mut noisy.pos {
+            for c in p.iter_mut() {
+                *c += noise.sample(rng);
+            }
+        }
+    }
+    noisy
+}
+
 /// Pooled agreement over `flights` of the segmentations `score` gives.
 pub fn pooled_by<'a>(
     flights: impl IntoIterator<Item = &'a FlightEval>,
@@ -252,6 +271,33 @@ mod tests {
             dt: 1.0,
             tolerance: 0,
         }
+    }
+
+    #[test]
+    fn position_noise_has_the_requested_spread_and_zero_is_exact() {
+        let track = Track {
+            flight: "a".into(),
+            condition: None,
+            t: (0..4000).map(f64::from).collect(),
+            pos: vec![[1.0, 2.0, 3.0]; 4000],
+            vel: Some(vec![[0.0; 3]; 4000]),
+            phase: None,
+            odor: None,
+        };
+        let mut rng = crate::rng::stream(1, crate::rng::Domain::Stats, 0);
+        let noisy = with_position_noise(&track, 0.002, &mut rng);
+        assert!(noisy.vel.is_none());
+        let d: Vec<f64> = noisy
+            .pos
+            .iter()
+            .flat_map(|p| [p[0] - 1.0, p[1] - 2.0, p[2] - 3.0])
+            .collect();
+        let s = crate::stats::Summary::of(&d);
+        // 12,000 draws: the mean is within 4 standard errors (4 · 0.002/√12000 ≈ 7e-5) of 0 and
+        // the standard deviation within 3 % of 2 mm.
+        assert!(s.mean.abs() < 7.3e-5, "{s:?}");
+        assert!((s.std / 0.002 - 1.0).abs() < 0.03, "{s:?}");
+        assert_eq!(with_position_noise(&track, 0.0, &mut rng).pos, track.pos);
     }
 
     #[test]
