@@ -9,8 +9,8 @@ use rand_core::RngCore;
 
 /// A memoryless moth-like navigator: one [`step`](Navigator::step) per control tick.
 ///
-/// The only state is the phase, integer tick counters, the cast side and leg counter, the last
-/// good wind direction, the random-walk heading and the random generator.
+/// The only state is the phase, integer tick counters, the cast side, vertical sense and leg
+/// counter, the last good wind direction, the random-walk heading and the random generator.
 #[derive(Clone, Debug)]
 pub struct Navigator<S: Scalar, R: RngCore> {
     plan: Plan<S>,
@@ -18,6 +18,11 @@ pub struct Navigator<S: Scalar, R: RngCore> {
     frame: WindFrame<S>,
     /// Current cast side, `+1` or `−1` (also the side of an angled surge).
     side: S,
+    /// Vertical sense of the current cast's first two legs, `+1` (rising) or `−1`. It flips at
+    /// every cast start, as `side` does, so that casts cut short by the next whiff (often after
+    /// one or two legs) do not all climb: a cast that always began upward would carry the
+    /// navigator out of the plume's top.
+    rise: S,
     prev_odor: bool,
     /// Ticks since the last tick with odor (0 on a tick with odor), saturating.
     since_detection: u32,
@@ -99,6 +104,7 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
             phase: Phase::Wait,
             frame: WindFrame::initial(),
             side,
+            rise: -S::ONE,
             prev_odor: false,
             since_detection: 0,
             patch: 0,
@@ -209,6 +215,7 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
     /// Entering a cast: turn to the other side and start the first leg.
     fn start_cast(&mut self) {
         self.side = -self.side;
+        self.rise = -self.rise;
         self.leg_index = 0;
         self.leg_left = self.first_leg;
         if let CastPlan::Legs { base, .. } = self.plan.cast {
@@ -284,7 +291,7 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
         } else {
             -self.plan.leg_cross
         };
-        let vert = if self.leg_index & 2 == 0 {
+        let vert = if (self.leg_index & 2 == 0) == (self.rise > S::ZERO) {
             self.plan.leg_vert
         } else {
             -self.plan.leg_vert

@@ -154,12 +154,40 @@ fn cast_vertical_pattern_climbs_two_legs_then_descends_two() {
         .collect();
     let up: Vec<bool> = explore.iter().map(|v| v.z > 0.0).collect();
     assert_eq!(run_lengths(&up), vec![60, 60, 60, 60]);
-    assert!(up[0], "the first two legs climb");
+    assert!(up[0], "the first cast's first two legs climb");
     for v in &explore {
         assert!((f64::from(v.z.abs() / v.y.abs()) - 0.5).abs() < ANGLE_TOL);
         assert!(v.x.abs() < 1e-6);
         assert!((norm(*v) - 0.5).abs() < 0.5 * LEN_TOL);
     }
+    // The next cast begins downward (its vertical sense flips, as its side does).
+    let next = after_patch(&mut n, 5, 20 + 30);
+    let first = next.iter().find(|c| c.phase == Phase::Explore).unwrap();
+    assert!(first.velocity.z < 0.0, "{:?}", first.velocity);
+}
+
+/// Casts cut short by the next whiff, as in an intermittent plume, do not carry the navigator
+/// up or down: 200 cycles of a 5-tick whiff, 20 ticks of hold and 45 ticks of cast (the first
+/// leg and half of the second) end within one leg's height of where they began. A cast that
+/// always began upward would climb |vz| · 0.45 s ≈ 10 cm per cycle (|vz| = 0.5 · 0.5 / √1.25
+/// m/s), 20 m in all.
+#[test]
+fn interrupted_casts_do_not_drift_vertically() {
+    let mut cfg = base();
+    cfg.vertical_ratio = 0.5;
+    let mut n = nav(&cfg, DT, 7);
+    let mut z = 0.0f64;
+    for _ in 0..200 {
+        for c in after_patch(&mut n, 5, 20 + 45) {
+            z += f64::from(c.velocity.z) * f64::from(DT);
+        }
+    }
+    // One leg climbs |vz| · 0.3 s with |vz| = 0.5 · 0.5 / √1.25.
+    let leg_height = 0.5 * 0.5 / 1.25f64.sqrt() * 0.3;
+    assert!(
+        z.abs() <= leg_height,
+        "net climb {z} m over 200 interrupted casts"
+    );
 }
 
 #[test]
