@@ -137,8 +137,10 @@ pub struct NavigatorConfig {
     /// Vertical part of a cast leg relative to its crosswind part (`0` = planar 2D casting).
     /// Leg `k` (from 0) of a zigzag points along `side_k·ĉ + ratio·vert_k·n̂` (normalised), with
     /// `ĉ` horizontal ⟂ wind, `n̂` ⟂ wind and `ĉ` pointing up, `side_k` alternating every leg and
-    /// `vert_k` = +1 for legs 0, 1, −1 for legs 2, 3, and so on: the cast sweeps a box in the
-    /// plane perpendicular to the wind with no net climb over four equal legs.
+    /// `vert_k` = ±1 for legs 0, 1, ∓1 for legs 2, 3, and so on, the upper sign on every other
+    /// cast (the sense flips at each cast start, as the side does): the cast sweeps a box in the
+    /// plane perpendicular to the wind with no net climb over four equal legs, and casts cut
+    /// short after a leg or two do not all climb.
     pub vertical_ratio: f32,
     /// Surge strategy.
     pub surge: SurgeMode,
