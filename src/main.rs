@@ -32,6 +32,8 @@ enum Command {
     Fit(commands::fit::FitArgs),
     /// Stationary probes through the navigator's sensor; write plume_stats.csv, plume_width.csv.
     PlumeStats(commands::plume_stats::PlumeStatsArgs),
+    /// Sweeps in shards: plan, run (here, under Slurm, on Dask), status, merge.
+    Sweep(commands::sweep::SweepArgs),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +47,7 @@ fn main() -> ExitCode {
         Command::Study(args) => commands::study::run(args),
         Command::Fit(args) => commands::fit::run(args),
         Command::PlumeStats(args) => commands::plume_stats::run(args),
+        Command::Sweep(args) => commands::sweep::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -14,7 +14,7 @@ use crate::progress::Progress;
 use crate::runner;
 use crate::scenario::Scenario;
 use crate::stats::median;
-use crate::stats::wilson::{Z95, wilson_interval};
+use crate::stats::wilson::SuccessPct;
 use mothnav_navigator::Preset;
 use std::fmt::Write as _;
 use std::io::{self, Write};
@@ -110,15 +110,15 @@ pub fn compete(
                 .filter(|r| r.outcome == Outcome::Source)
                 .count();
             let mut times: Vec<f64> = records.iter().filter_map(|r| r.relative_time).collect();
-            let (lo, hi) = wilson_interval(successes, flights, Z95);
+            let rate = SuccessPct::of(successes, flights);
             rows.push(CompeteRow {
                 strategy,
                 meander,
                 flights,
                 successes,
-                success_pct: 100.0 * successes as f64 / flights.max(1) as f64,
-                ci_low: 100.0 * lo,
-                ci_high: 100.0 * hi,
+                success_pct: rate.pct,
+                ci_low: rate.ci_low,
+                ci_high: rate.ci_high,
                 relative_time_median: median(&mut times),
             });
         }

@@ -20,8 +20,8 @@
 //!    stencil velocity ([`kinematics`]) and the one explore/exploit label type ([`label`]).
 //!    Plain data about flights, here rather than after the flights because a flight records
 //!    its track.
-//! 4. **flights** — [`flight`], [`runner`], [`compete`]; [`scenario`] only aggregates, loads
-//!    and validates the settings of the layers above.
+//! 4. **flights** — [`flight`], [`runner`], [`compete`], sharded sweeps ([`sweep`]);
+//!    [`scenario`] only aggregates, loads and validates the settings of the layers above.
 //! 5. **analysis** — segmentation ([`segment`]), the fit to measured flights ([`fit`]), the
 //!    exploration rate ([`eer`]), the plume measured by stationary probes ([`plume_stats`]), the
 //!    shape of flights ([`shape`]).
@@ -57,6 +57,7 @@ pub mod compete;
 pub mod flight;
 pub mod runner;
 pub mod scenario;
+pub mod sweep;
 
 // 5. analysis
 pub mod eer;

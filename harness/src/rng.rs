@@ -30,6 +30,8 @@ pub enum Domain {
     Stats = 7,
     /// A flight's take-off point inside the release cage.
     Release = 8,
+    /// The seed of one cell of a sweep, from the sweep's seed and the cell's settings.
+    Sweep = 9,
 }
 
 /// SplitMix64 finaliser: a bijective 64-bit mix with good avalanche.

@@ -38,6 +38,19 @@ pub fn simulate(
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<Vec<FlightRecord>, ScenarioError> {
+    simulate_range(scenario, condition, 0..flights, seed, progress)
+}
+
+/// As [`simulate`], but only flights `flights` (e.g. `40..60`) of the run: each is the same
+/// flight, with the same take-off point, plume realisation and streams, as in a run of all of
+/// them, so a run split into ranges (a sweep's shards) gives the same records as one run.
+pub fn simulate_range(
+    scenario: &Scenario,
+    condition: Condition,
+    flights: std::ops::Range<usize>,
+    seed: u64,
+    progress: &dyn Progress,
+) -> Result<Vec<FlightRecord>, ScenarioError> {
     validate_flight(scenario)?;
     run(scenario, condition, Release::Cage, flights, seed, progress)
 }
@@ -63,7 +76,7 @@ pub fn simulate_from(
         scenario,
         condition,
         Release::At(release),
-        flights,
+        0..flights,
         seed,
         progress,
     )
@@ -75,22 +88,27 @@ pub fn plume_realisation(scenario: &Scenario, index: usize) -> u64 {
     (index / scenario.flight.flights_per_plume.max(1)) as u64
 }
 
-/// Flies the flights in their plume groups, in parallel, collected in index order.
+/// Flies flights `flights` in their plume groups, in parallel, collected in index order; a
+/// group the range cuts through flies only its flights inside the range.
 fn run(
     scenario: &Scenario,
     condition: Condition,
     release: Release,
-    flights: usize,
+    flights: std::ops::Range<usize>,
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<Vec<FlightRecord>, ScenarioError> {
     let per_plume = scenario.flight.flights_per_plume.max(1);
-    let groups: Vec<usize> = (0..flights.div_ceil(per_plume)).collect();
+    let groups: Vec<usize> = if flights.is_empty() {
+        Vec::new()
+    } else {
+        (flights.start / per_plume..flights.end.div_ceil(per_plume)).collect()
+    };
     let results: Vec<Result<Vec<FlightRecord>, ScenarioError>> = groups
         .into_par_iter()
         .map(|g| {
-            let first = g * per_plume;
-            let last = (first + per_plume).min(flights);
+            let first = (g * per_plume).max(flights.start);
+            let last = ((g + 1) * per_plume).min(flights.end);
             fly_group(
                 scenario,
                 condition,
@@ -102,7 +120,7 @@ fn run(
             )
         })
         .collect();
-    let mut records = Vec::with_capacity(flights);
+    let mut records = Vec::with_capacity(flights.len());
     for group in results {
         records.extend(group?);
     }
@@ -303,6 +321,24 @@ mod tests {
         s.flight.flights_per_plume = 3;
         let groups: Vec<u64> = (0..7).map(|i| plume_realisation(&s, i)).collect();
         assert_eq!(groups, [0, 0, 0, 1, 1, 1, 2]);
+    }
+
+    #[test]
+    fn ranges_of_a_run_give_the_same_flights_as_the_whole_run() {
+        // Ranges cut through plume groups (two flights per plume): flight 3 flies in plume 1
+        // with flight 2 in the whole run, alone in the range 3..5; each takes off from its
+        // own point of the cage, the same in both.
+        let mut scenario = short_scenario();
+        scenario.flight.release_cage = [0.2, 0.1, 0.04];
+        let whole = simulate(&scenario, Condition::Undisturbed, 5, 11, &()).unwrap();
+        let mut parts = Vec::new();
+        for range in [0..3, 3..5] {
+            let part = simulate_range(&scenario, Condition::Undisturbed, range, 11, &());
+            parts.extend(part.unwrap());
+        }
+        assert_eq!(parts, whole);
+        let empty = simulate_range(&scenario, Condition::Undisturbed, 4..4, 11, &());
+        assert!(empty.unwrap().is_empty());
     }
 
     #[test]

@@ -623,6 +623,7 @@ fn competition_figure(rows: &[CompeteRow]) -> CompetitionChart {
     CompetitionChart {
         name: "competition".into(),
         title: "Strategy competition: flights reaching the source (95 % Wilson interval)".into(),
+        x_label: "strategy".into(),
         y_label: "success rate (%)".into(),
         groups,
         series,

@@ -7,6 +7,7 @@ pub mod plume_stats;
 pub mod segment;
 pub mod simulate;
 pub mod study;
+pub mod sweep;
 
 use mothnav_harness::error::ScenarioError;
 

@@ -25,6 +25,8 @@ pub struct CompetitionChart {
     pub name: String,
     /// Title line.
     pub title: String,
+    /// Label of the group axis.
+    pub x_label: String,
     /// Label of the value axis, with units.
     pub y_label: String,
     /// Group (strategy) names along the x axis.
@@ -70,7 +72,7 @@ impl Figure for CompetitionChart {
                     String::new()
                 }
             })
-            .x_desc("strategy")
+            .x_desc(&self.x_label)
             .y_desc(&self.y_label)
             .label_style(text(16))
             .axis_desc_style(text(18))
@@ -114,6 +116,7 @@ mod tests {
         let fig = CompetitionChart {
             name: "competition".into(),
             title: "Strategy competition".into(),
+            x_label: "strategy".into(),
             y_label: "success rate (share of flights)".into(),
             groups: vec![
                 "liberzon".into(),

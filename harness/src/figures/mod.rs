@@ -12,6 +12,7 @@ pub mod eer_hist;
 pub mod intermittency_map;
 pub mod phase_track;
 pub mod plume_slice;
+pub mod sweep;
 
 pub use blank_distribution::BlankDistribution;
 pub use competition::CompetitionChart;
@@ -20,6 +21,7 @@ pub use eer_hist::EerHistogram;
 pub use intermittency_map::IntermittencyMap;
 pub use phase_track::PhaseTrack;
 pub use plume_slice::PlumeSlice;
+pub use sweep::sweep_success_chart;
 
 use crate::condition::Condition;
 use crate::eer::EerAnalysis;

@@ -29,9 +29,46 @@ pub fn wilson_interval(successes: usize, n: usize, z: f64) -> (f64, f64) {
     (lo, hi)
 }
 
+/// A success rate in percent with its 95 % Wilson score interval, e.g. of the flights of one
+/// competition or sweep cell that reached the source.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SuccessPct {
+    /// `100 · successes / n` (0 when `n` is 0).
+    pub pct: f64,
+    /// Lower end of the 95 % Wilson interval, %.
+    pub ci_low: f64,
+    /// Upper end of the 95 % Wilson interval, %.
+    pub ci_high: f64,
+}
+
+impl SuccessPct {
+    /// The rate of `successes` out of `n` trials.
+    pub fn of(successes: usize, n: usize) -> Self {
+        let (lo, hi) = wilson_interval(successes, n, Z95);
+        Self {
+            pct: 100.0 * successes as f64 / n.max(1) as f64,
+            ci_low: 100.0 * lo,
+            ci_high: 100.0 * hi,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn success_pct_is_the_share_and_the_interval_in_percent() {
+        // 8 of 10 at z = 1.959964: z² = 3.841459; centre = 0.8 + 0.192073 = 0.992073;
+        // half = 1.959964·√(0.016 + 0.009604) = 0.313618; denom = 1.384146;
+        // (0.678455 / 1.384146, 1.305691 / 1.384146) = (0.490162, 0.943318).
+        let s = SuccessPct::of(8, 10);
+        assert_eq!(s.pct, 80.0);
+        assert!((s.ci_low - 49.0162).abs() < 1e-3, "{s:?}");
+        assert!((s.ci_high - 94.3318).abs() < 1e-3, "{s:?}");
+        let none = SuccessPct::of(0, 0);
+        assert_eq!((none.pct, none.ci_low, none.ci_high), (0.0, 0.0, 100.0));
+    }
 
     #[test]
     fn wilson_matches_hand_computed_intervals() {
