@@ -24,7 +24,7 @@ pub struct SweepArgs {
 enum SweepCommand {
     /// Split a sweep spec into shards: write DIR/plan.json and DIR/spec.toml.
     Plan {
-        /// The sweep spec (TOML: seed, flights, conditions, strategies, [base], [grid] or [[cells]]).
+        /// The sweep spec (TOML: seed, flights, conditions, strategies, `[base]`, `[grid]` or `[[cells]]`).
         spec: PathBuf,
         /// The sweep directory.
         #[arg(long)]
