@@ -81,12 +81,6 @@ for v in "${variants[@]}"; do
     feats=${v#*:}
     cargo build --release --quiet --target "$t" --features "$feats" || die "build for $t"
     elf=$CARGO_TARGET_DIR/$t/release/mothnav-firmware
-    if [[ $feats == *c-abi* && $t == thumb* ]]; then
-        # Open item: the Arm C-ABI images build and link panic-free (below) but their QEMU run
-        # fails since the navigator fuzz fixes landed; only the RV32 C-ABI images are run.
-        say "$t ($feats): built, not run (open item: its QEMU run fails; see README)"
-        continue
-    fi
     # The runner from .cargo/config.toml, with a timeout so a hung guest cannot stall CI.
     if ! out=$(timeout 120 cargo run --release --quiet --target "$t" --features "$feats" 2>&1); then
         say "$t: run failed:"; echo "$out" >&2; status=1; continue
@@ -109,7 +103,7 @@ for v in "${variants[@]}"; do
         ratio_const=$(awk -v c="$ips" -v r="$rust_ips" 'BEGIN { printf "%.3f", c / r }')
         echo "c_abi target=$t features=\"$feats\" c_entry=$ips rust_opaque=$opaque ratio=$ratio rust_constant_config=$rust_ips ratio_constant_config=$ratio_const"
         if ! awk -v x="$ratio" 'BEGIN { exit !(x <= 1.10) }'; then
-            # Reported, not enforced: the README states the miss (RV32 Q16.16) as an open item.
+            # Reported, not enforced: the README states the misses (M4F f32, RV32 Q16.16).
             say "BAR MISSED (reported, not enforced; see README): $t ($feats): C entry point $ips instructions per step, $ratio x the Rust API's $opaque"
         fi
     else

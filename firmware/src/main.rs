@@ -42,7 +42,12 @@ enum Failure {
 type Outcome = Option<(Command<S>, EePhase)>;
 
 /// Runs the whole trace through `tick`; returns (ticks, instructions spent inside the ticks).
-fn replay(mut tick: impl FnMut(Sense<S>) -> Outcome) -> Result<(u32, u64), Failure> {
+/// `counter` is started once by [`main`] (on Cortex-M it takes the core peripherals, which can
+/// be taken only once) and is empty again on return.
+fn replay(
+    counter: &mut platform::Counter,
+    mut tick: impl FnMut(Sense<S>) -> Outcome,
+) -> Result<(u32, u64), Failure> {
     let n = golden::checked_len(TRACE, TRACE_MAGIC, SENSE_LEN).ok_or(Failure::BadFile)?;
     let m = golden::checked_len(EXPECTED, S::MAGIC, EXPECTED_LEN).ok_or(Failure::BadFile)?;
     if n != m {
@@ -56,7 +61,6 @@ fn replay(mut tick: impl FnMut(Sense<S>) -> Outcome) -> Result<(u32, u64), Failu
         .get(HEADER_LEN..)
         .unwrap_or(&[])
         .chunks_exact(EXPECTED_LEN);
-    let mut counter = platform::Counter::start();
     let mut ticks = 0u32;
     for (sense, want) in senses.zip(expected) {
         let sense = golden::decode_sense::<S>(sense.try_into().map_err(|_| Failure::BadFile)?);
@@ -69,31 +73,31 @@ fn replay(mut tick: impl FnMut(Sense<S>) -> Outcome) -> Result<(u32, u64), Failu
         }
         ticks += 1;
     }
-    Ok((ticks, counter.instructions()))
+    Ok((ticks, counter.take()))
 }
 
 /// The Rust API with the golden configuration, which the optimiser sees as constants.
 #[cfg(not(feature = "c-abi"))]
-fn replay_rust() -> Result<(u32, u64), Failure> {
+fn replay_rust(counter: &mut platform::Counter) -> Result<(u32, u64), Failure> {
     let mut pilot = golden::Pilot::<S>::golden().ok_or(Failure::BadFile)?;
-    replay(|sense| Some(pilot.tick(sense)))
+    replay(counter, |sense| Some(pilot.tick(sense)))
 }
 
 /// The Rust API with the configuration hidden from the optimiser (`black_box`), as it is from
 /// a C caller's view of the same functions: the fair baseline of the C entry point.
 #[cfg(feature = "c-abi")]
-fn replay_rust_opaque() -> Result<(u32, u64), Failure> {
+fn replay_rust_opaque(counter: &mut platform::Counter) -> Result<(u32, u64), Failure> {
     let mut pilot = golden::Pilot::<S>::golden().ok_or(Failure::BadFile)?;
     let pilot = core::hint::black_box(&mut pilot);
-    replay(|sense| Some(pilot.tick(sense)))
+    replay(counter, |sense| Some(pilot.tick(sense)))
 }
 
 /// Through the C ABI's `extern "C"` functions.
 #[cfg(feature = "c-abi")]
-fn replay_c() -> Result<(u32, u64), Failure> {
+fn replay_c(counter: &mut platform::Counter) -> Result<(u32, u64), Failure> {
     let mut storage = c_pilot::Storage::new();
     let mut pilot = c_pilot::Pilot::<S>::golden(&mut storage).ok_or(Failure::BadFile)?;
-    replay(|sense| pilot.tick(sense))
+    replay(counter, |sense| pilot.tick(sense))
 }
 
 /// Writes ` <label>=<instructions/ticks>` with one decimal.
@@ -132,11 +136,12 @@ fn decimal(mut v: u32, buf: &mut [u8; 10]) -> &[u8] {
 /// with it, the C entry points and, for comparison, the Rust API with an opaque configuration.
 fn main() -> ! {
     let mut buf = [0u8; 10];
+    let mut counter = platform::Counter::start();
     #[cfg(not(feature = "c-abi"))]
-    let result = replay_rust().map(|(ticks, n)| (ticks, n, 0));
+    let result = replay_rust(&mut counter).map(|(ticks, n)| (ticks, n, 0));
     #[cfg(feature = "c-abi")]
-    let result =
-        replay_rust_opaque().and_then(|(_, rust)| replay_c().map(|(ticks, c)| (ticks, c, rust)));
+    let result = replay_rust_opaque(&mut counter)
+        .and_then(|(_, rust)| replay_c(&mut counter).map(|(ticks, c)| (ticks, c, rust)));
     match result {
         Ok((ticks, instructions, _rust_opaque)) => {
             platform::write(b"target=");

@@ -57,7 +57,8 @@ mod imp {
     }
 
     impl Counter {
-        /// Starts SysTick free-running from its 24-bit maximum on the core clock.
+        /// Starts SysTick free-running from its 24-bit maximum on the core clock. Once per run:
+        /// the core peripherals can be taken only once.
         pub fn start() -> Self {
             match cortex_m::Peripherals::take() {
                 Some(mut p) => {
@@ -81,9 +82,10 @@ mod imp {
             let now = SYST::get_current();
             self.counts += u64::from(mark.wrapping_sub(now) & 0x00FF_FFFF);
         }
-        /// Instructions in the marked intervals (1 instruction = 1 ns of virtual time).
-        pub fn instructions(&self) -> u64 {
-            self.counts * TWICE_INSNS_PER_COUNT / 2
+        /// Instructions in the marked intervals (1 instruction = 1 ns of virtual time), and
+        /// the counter emptied for the next run.
+        pub fn take(&mut self) -> u64 {
+            core::mem::take(&mut self.counts) * TWICE_INSNS_PER_COUNT / 2
         }
     }
 
@@ -146,9 +148,9 @@ mod imp {
             let now = riscv::register::minstret::read64();
             self.instructions += now.wrapping_sub(mark).saturating_sub(self.overhead);
         }
-        /// Instructions in the marked intervals.
-        pub fn instructions(&self) -> u64 {
-            self.instructions
+        /// Instructions in the marked intervals, and the counter emptied for the next run.
+        pub fn take(&mut self) -> u64 {
+            core::mem::take(&mut self.instructions)
         }
     }
 
