@@ -4,7 +4,8 @@
 # `extern "C"` functions, target names ending in `-c`), runs each under QEMU on the golden sensor
 # trace (tests/golden/, written and checked by `cargo test --test golden`), and prints one
 # `target=… steps=… instructions_per_step=…` line per build, plus `c_abi target=… ratio=…` (C
-# entry point over Rust path, bar ≤ 1.10). Then checks that every build links with `panic-never`
+# entry point over Rust path, bar ≤ 1.10; checked like issue 7's bars on M0 Q16.16 and RV32 f32,
+# where it is met, and only reported on M4F f32 and RV32 Q16.16). Then checks that every build links with `panic-never`
 # and prints the flash/RAM of each image (`llvm-size`, or GNU `size`). Fails on any missing tool, build error,
 # golden mismatch or panic path. The bars (issue 7: ≤ 400 instructions per tick on M4F f32,
 # ≤ 1500 on M0 fixed, ≤ 16 KiB flash per image) are checked and a miss is printed as
@@ -103,8 +104,16 @@ for v in "${variants[@]}"; do
         ratio_const=$(awk -v c="$ips" -v r="$rust_ips" 'BEGIN { printf "%.3f", c / r }')
         echo "c_abi target=$t features=\"$feats\" c_entry=$ips rust_opaque=$opaque ratio=$ratio rust_constant_config=$rust_ips ratio_constant_config=$ratio_const"
         if ! awk -v x="$ratio" 'BEGIN { exit !(x <= 1.10) }'; then
-            # Reported, not enforced: the README states the misses (M4F f32, RV32 Q16.16).
-            say "BAR MISSED (reported, not enforced; see README): $t ($feats): C entry point $ips instructions per step, $ratio x the Rust API's $opaque"
+            case "$t $feats" in
+                # Met, so enforced: M0 Q16.16 and RV32 f32.
+                "thumbv6m-none-eabi fixed c-abi" | "riscv32imc-unknown-none-elf c-abi")
+                    say "BAR MISSED: $t ($feats): C entry point $ips instructions per step, $ratio x the Rust API's $opaque, bar 1.10"
+                    [[ ${FIRMWARE_ENFORCE_BARS:-0} == 1 ]] && status=1 ;;
+                # Not met, reported only: M4F f32 and RV32 Q16.16 (three calls' frames and
+                # pointer checks per tick; see README).
+                *)
+                    say "BAR MISSED (reported, not enforced; see README): $t ($feats): C entry point $ips instructions per step, $ratio x the Rust API's $opaque" ;;
+            esac
         fi
     else
         rust_ips=$ips

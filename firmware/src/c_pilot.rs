@@ -12,8 +12,8 @@ use core::ptr::null_mut;
 use mothnav_ffi::config::{MOTHNAV_PRESET_LIBERZON, mothnav_detector_config_default};
 use mothnav_ffi::{
     MothnavCommandF32, MothnavCommandQ16, MothnavDetectorConfig, MothnavEePhase,
-    MothnavNavigatorConfig, MothnavPhase, MothnavSenseF32, MothnavSenseQ16, MothnavStatus,
-    MothnavVec3F32, MothnavVec3Q16, detector, follower, mothnav_navigator_config_preset, navigator,
+    MothnavNavigatorConfig, MothnavSenseF32, MothnavSenseQ16, MothnavStatus, MothnavVec3F32,
+    MothnavVec3Q16, detector, follower, mothnav_navigator_config_preset, navigator,
 };
 use mothnav_navigator::{Command, EePhase, Fix, Sense, Vec3};
 
@@ -190,35 +190,36 @@ impl CAbi for f32 {
 
     #[inline]
     unsafe fn tick(pilot: &Pilot<Self>, sense: Sense<Self>) -> Option<(Command<Self>, EePhase)> {
-        let mut command = MothnavCommandF32 {
-            velocity: MothnavVec3F32::default(),
-            phase: MothnavPhase::Wait,
-        };
-        let mut velocity = MothnavVec3F32::default();
-        let mut label = MothnavEePhase::Explore;
+        // Uninitialised, as a C caller declares them (`MothnavCommandF32 cmd;`): the calls
+        // write them on success and are checked before they are read.
+        let mut command = MaybeUninit::<MothnavCommandF32>::uninit();
+        let mut velocity = MaybeUninit::<MothnavVec3F32>::uninit();
+        let mut label = MaybeUninit::<MothnavEePhase>::uninit();
         let sense = MothnavSenseF32 {
             odor: sense.odor,
             wind: sense.wind.into(),
         };
         // SAFETY: the handles are valid by this function's contract; the out-pointers are
-        // locals.
-        unsafe {
+        // locals, each read only after its call returned `Ok` (which means it was written).
+        let (command, label) = unsafe {
             ok(navigator::mothnav_navigator_f32_step(
                 pilot.navigator,
                 sense,
-                &mut command,
+                command.as_mut_ptr(),
             ))?;
+            let command = command.assume_init();
             ok(follower::mothnav_follower_f32_step(
                 pilot.follower,
                 command.velocity,
-                &mut velocity,
+                velocity.as_mut_ptr(),
             ))?;
             ok(detector::mothnav_detector_f32_push(
                 pilot.detector,
-                velocity,
-                &mut label,
+                velocity.assume_init(),
+                label.as_mut_ptr(),
             ))?;
-        }
+            (command, label.assume_init())
+        };
         let velocity: Vec3<f32> = command.velocity.into();
         Some((
             Command {
@@ -282,34 +283,35 @@ impl CAbi for Fix {
 
     #[inline]
     unsafe fn tick(pilot: &Pilot<Self>, sense: Sense<Self>) -> Option<(Command<Self>, EePhase)> {
-        let mut command = MothnavCommandQ16 {
-            velocity: MothnavVec3Q16::default(),
-            phase: MothnavPhase::Wait,
-        };
-        let mut velocity = MothnavVec3Q16::default();
-        let mut label = MothnavEePhase::Explore;
+        // Uninitialised, as a C caller declares them (`MothnavCommandQ16 cmd;`): the calls
+        // write them on success and are checked before they are read.
+        let mut command = MaybeUninit::<MothnavCommandQ16>::uninit();
+        let mut velocity = MaybeUninit::<MothnavVec3Q16>::uninit();
+        let mut label = MaybeUninit::<MothnavEePhase>::uninit();
         let sense = MothnavSenseQ16 {
             odor: sense.odor,
             wind: sense.wind.into(),
         };
         // SAFETY: as for f32.
-        unsafe {
+        let (command, label) = unsafe {
             ok(navigator::mothnav_navigator_q16_step(
                 pilot.navigator,
                 sense,
-                &mut command,
+                command.as_mut_ptr(),
             ))?;
+            let command = command.assume_init();
             ok(follower::mothnav_follower_q16_step(
                 pilot.follower,
                 command.velocity,
-                &mut velocity,
+                velocity.as_mut_ptr(),
             ))?;
             ok(detector::mothnav_detector_q16_push(
                 pilot.detector,
-                velocity,
-                &mut label,
+                velocity.assume_init(),
+                label.as_mut_ptr(),
             ))?;
-        }
+            (command, label.assume_init())
+        };
         let velocity: Vec3<Fix> = command.velocity.into();
         Some((
             Command {

@@ -115,7 +115,7 @@ pub unsafe extern "C" fn mothnav_detector_f32_push(
 ) -> MothnavStatus {
     storage::status(|| {
         // SAFETY: forwarded contract.
-        let (d, out) = unsafe { (storage::state_mut(detector)?, storage::out(out)?) };
+        let (d, out) = unsafe { storage::state_mut_and_out(detector, out) }?;
         out.write(d.0.push(velocity.into()).into());
         Ok(())
     })
@@ -134,7 +134,7 @@ pub unsafe extern "C" fn mothnav_detector_q16_push(
 ) -> MothnavStatus {
     storage::status(|| {
         // SAFETY: forwarded contract.
-        let (d, out) = unsafe { (storage::state_mut(detector)?, storage::out(out)?) };
+        let (d, out) = unsafe { storage::state_mut_and_out(detector, out) }?;
         out.write(d.0.push(velocity.into()).into());
         Ok(())
     })
@@ -152,7 +152,7 @@ pub unsafe extern "C" fn mothnav_detector_f32_phase(
 ) -> MothnavStatus {
     storage::status(|| {
         // SAFETY: forwarded contract.
-        let (d, out) = unsafe { (storage::state_ref(detector)?, storage::out(out)?) };
+        let (d, out) = unsafe { storage::state_ref_and_out(detector, out) }?;
         out.write(d.0.phase().into());
         Ok(())
     })
@@ -169,7 +169,7 @@ pub unsafe extern "C" fn mothnav_detector_q16_phase(
 ) -> MothnavStatus {
     storage::status(|| {
         // SAFETY: forwarded contract.
-        let (d, out) = unsafe { (storage::state_ref(detector)?, storage::out(out)?) };
+        let (d, out) = unsafe { storage::state_ref_and_out(detector, out) }?;
         out.write(d.0.phase().into());
         Ok(())
     })

@@ -101,7 +101,7 @@ pub unsafe extern "C" fn mothnav_follower_f32_step(
 ) -> MothnavStatus {
     storage::status(|| {
         // SAFETY: forwarded contract.
-        let (f, out) = unsafe { (storage::state_mut(follower)?, storage::out(out)?) };
+        let (f, out) = unsafe { storage::state_mut_and_out(follower, out) }?;
         out.write(f.0.step(desired.into()).into());
         Ok(())
     })
@@ -120,7 +120,7 @@ pub unsafe extern "C" fn mothnav_follower_q16_step(
 ) -> MothnavStatus {
     storage::status(|| {
         // SAFETY: forwarded contract.
-        let (f, out) = unsafe { (storage::state_mut(follower)?, storage::out(out)?) };
+        let (f, out) = unsafe { storage::state_mut_and_out(follower, out) }?;
         out.write(f.0.step(desired.into()).into());
         Ok(())
     })
@@ -138,7 +138,7 @@ pub unsafe extern "C" fn mothnav_follower_f32_velocity(
 ) -> MothnavStatus {
     storage::status(|| {
         // SAFETY: forwarded contract.
-        let (f, out) = unsafe { (storage::state_ref(follower)?, storage::out(out)?) };
+        let (f, out) = unsafe { storage::state_ref_and_out(follower, out) }?;
         out.write(f.0.velocity().into());
         Ok(())
     })
@@ -155,7 +155,7 @@ pub unsafe extern "C" fn mothnav_follower_q16_velocity(
 ) -> MothnavStatus {
     storage::status(|| {
         // SAFETY: forwarded contract.
-        let (f, out) = unsafe { (storage::state_ref(follower)?, storage::out(out)?) };
+        let (f, out) = unsafe { storage::state_ref_and_out(follower, out) }?;
         out.write(f.0.velocity().into());
         Ok(())
     })

@@ -161,7 +161,7 @@ pub unsafe extern "C" fn mothnav_navigator_f32_step(
 ) -> MothnavStatus {
     storage::status(|| {
         // SAFETY: forwarded contract.
-        let (nav, out) = unsafe { (storage::state_mut(nav)?, storage::out(out)?) };
+        let (nav, out) = unsafe { storage::state_mut_and_out(nav, out) }?;
         let command = nav.0.step(Sense {
             odor: sense.odor,
             wind: sense.wind.into(),
@@ -187,7 +187,7 @@ pub unsafe extern "C" fn mothnav_navigator_q16_step(
 ) -> MothnavStatus {
     storage::status(|| {
         // SAFETY: forwarded contract.
-        let (nav, out) = unsafe { (storage::state_mut(nav)?, storage::out(out)?) };
+        let (nav, out) = unsafe { storage::state_mut_and_out(nav, out) }?;
         let command = nav.0.step(Sense {
             odor: sense.odor,
             wind: sense.wind.into(),
@@ -212,7 +212,7 @@ pub unsafe extern "C" fn mothnav_navigator_f32_phase(
 ) -> MothnavStatus {
     storage::status(|| {
         // SAFETY: forwarded contract.
-        let (nav, out) = unsafe { (storage::state_ref(nav)?, storage::out(out)?) };
+        let (nav, out) = unsafe { storage::state_ref_and_out(nav, out) }?;
         out.write(nav.0.phase().into());
         Ok(())
     })
@@ -229,7 +229,7 @@ pub unsafe extern "C" fn mothnav_navigator_q16_phase(
 ) -> MothnavStatus {
     storage::status(|| {
         // SAFETY: forwarded contract.
-        let (nav, out) = unsafe { (storage::state_ref(nav)?, storage::out(out)?) };
+        let (nav, out) = unsafe { storage::state_ref_and_out(nav, out) }?;
         out.write(nav.0.phase().into());
         Ok(())
     })

@@ -51,25 +51,43 @@ pub(crate) unsafe fn place<T: Slot>(
     Ok(slot)
 }
 
-/// The state behind a handle, mutably.
+/// The state behind `handle`, mutably, and the out-pointer `out`, both checked: the first
+/// two lines of every `step`. One branch on the success path, which runs every control tick;
+/// a failure reports the first bad pointer, `handle` before `out`, null before misaligned.
 ///
 /// # Safety
 /// `handle` must be null or a handle returned by this type's `init` whose storage is still
-/// valid, with no other reference to the state alive during the call.
-pub(crate) unsafe fn state_mut<'a, T>(handle: *mut T) -> Result<&'a mut T, MothnavStatus> {
-    checked(handle)?;
-    // SAFETY: non-null and aligned (checked above); initialised and unaliased by the contract.
-    Ok(unsafe { &mut *handle })
+/// valid, with no other reference to the state alive during the call; `out` as in [`out`].
+#[inline(always)]
+pub(crate) unsafe fn state_mut_and_out<'a, T, U>(
+    handle: *mut T,
+    out: *mut U,
+) -> Result<(&'a mut T, &'a mut MaybeUninit<U>), MothnavStatus> {
+    if usable(handle) & usable(out) {
+        // SAFETY: both non-null and aligned (checked above); the state is initialised and
+        // unaliased, `out` writable, by the contract; `MaybeUninit` makes no claim about the
+        // current contents of `*out`.
+        Ok(unsafe { (&mut *handle, &mut *out.cast::<MaybeUninit<U>>()) })
+    } else {
+        Err(first_fault(handle, out))
+    }
 }
 
-/// The state behind a handle, shared.
+/// As [`state_mut_and_out`], with the state shared (the `phase` and `velocity` getters).
 ///
 /// # Safety
-/// As [`state_mut`], with no mutable reference alive during the call.
-pub(crate) unsafe fn state_ref<'a, T>(handle: *const T) -> Result<&'a T, MothnavStatus> {
-    checked(handle)?;
-    // SAFETY: non-null and aligned (checked above); initialised by the contract.
-    Ok(unsafe { &*handle })
+/// As [`state_mut_and_out`], with no mutable reference to the state alive during the call.
+#[inline(always)]
+pub(crate) unsafe fn state_ref_and_out<'a, T, U>(
+    handle: *const T,
+    out: *mut U,
+) -> Result<(&'a T, &'a mut MaybeUninit<U>), MothnavStatus> {
+    if usable(handle) & usable(out) {
+        // SAFETY: as in `state_mut_and_out`, with a shared borrow of the state.
+        Ok(unsafe { (&*handle, &mut *out.cast::<MaybeUninit<U>>()) })
+    } else {
+        Err(first_fault(handle, out))
+    }
 }
 
 /// Reads an input struct.
@@ -152,6 +170,24 @@ pub(crate) unsafe fn init<T: Slot>(
                 }
             }
         }
+    }
+}
+
+/// Non-null and aligned for `T`. Branch-free, so that two of them cost one branch.
+#[inline(always)]
+fn usable<T>(ptr: *const T) -> bool {
+    !ptr.is_null() & ptr.is_aligned()
+}
+
+/// The status of a failed [`state_mut_and_out`]: the first bad pointer's, `handle` first. Off
+/// the tick's path.
+#[cold]
+#[inline(never)]
+fn first_fault<T, U>(handle: *const T, out: *const U) -> MothnavStatus {
+    match checked(handle).and(checked(out)) {
+        Err(s) => s,
+        // Not reached (a caller only asks when one of them is unusable).
+        Ok(()) => MothnavStatus::NullPointer,
     }
 }
 

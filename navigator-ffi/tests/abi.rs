@@ -332,6 +332,25 @@ fn null_pointers_are_reported_and_change_nothing() {
         let misaligned = nav.cast::<u8>().add(1).cast::<MothnavNavigatorF32>();
         let s = mothnav_navigator_f32_step(misaligned, sense, &mut cmd);
         assert_eq!(s, MothnavStatus::Misaligned);
+        // Both pointers bad: the handle's fault is reported, then the out-pointer's; null
+        // before misaligned for each (the order every call documents).
+        let bad_out = (&raw mut cmd)
+            .cast::<u8>()
+            .add(1)
+            .cast::<MothnavCommandF32>();
+        let s = mothnav_navigator_f32_step(nav, sense, bad_out);
+        assert_eq!(s, MothnavStatus::Misaligned);
+        let s = mothnav_navigator_f32_step(misaligned, sense, null_mut());
+        assert_eq!(s, MothnavStatus::Misaligned);
+        let s = mothnav_navigator_f32_step(null_mut(), sense, bad_out);
+        assert_eq!(s, MothnavStatus::NullPointer);
+        let s = mothnav_follower_f32_step(null_mut(), MothnavVec3F32::default(), bad_out.cast());
+        assert_eq!(s, MothnavStatus::NullPointer);
+        assert_eq!(
+            mothnav_navigator_f32_phase(nav, &mut phase),
+            MothnavStatus::Ok
+        );
+        assert_eq!(phase, MothnavPhase::Wait, "the failed steps did not run");
         let s = mothnav_follower_f32_step(null_mut(), MothnavVec3F32::default(), null_mut());
         assert_eq!(s, MothnavStatus::NullPointer);
         let s = mothnav_detector_q16_push(null_mut(), MothnavVec3Q16::default(), null_mut());
