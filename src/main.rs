@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod commands;
+mod signals;
 
 /// Moth-inspired olfactory navigation: simulate, segment, fit and study.
 #[derive(Debug, Parser)]

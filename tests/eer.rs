@@ -45,7 +45,6 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
 
 fn rows(csv: &str) -> Vec<(String, f64, f64, f64, usize)> {
     csv.lines()
-        .filter(|l| !l.starts_with('#'))
         .skip(1)
         .map(|l| {
             let f: Vec<&str> = l.split(',').collect();
@@ -77,7 +76,12 @@ fn eer_csv_equals_hand_computed_values() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(out.join("eer.csv")).unwrap();
-    assert!(text.lines().nth(1).unwrap() == "condition,distance_m,eer_mean,eer_std,n_flights");
+    // Plain CSV: the header on line 1, no comment lines (the definition is in eer.md).
+    assert_eq!(
+        text.lines().next(),
+        Some("condition,distance_m,eer_mean,eer_std,n_flights")
+    );
+    assert!(!text.contains('#'), "{text}");
     // By hand, annuli ±0.06 m: flight a — 0.1 m: {0.10 E, 0.12 X, 0.15 E} = 2/3; 0.2 m: {0.15 E,
     // 0.21 X} (the wait sample at 0.20 is left out) = 1/2; 0.3 m: {0.30 E, 0.35 E} = 1; 0.4 m:
     // {0.35 E} = 1. Flight b — 0.2 m: {0.19 X, 0.20 X, 0.22 E} = 1/3; 0.5 m: {0.50 E} = 1;

@@ -40,7 +40,7 @@ fn simulate_writes_tracks_flights_and_a_reloadable_scenario() {
     let mut lines = tracks.lines();
     assert_eq!(lines.next(), Some("flight,t,x,y,z,vx,vy,vz,phase,odor"));
     let first: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(&first[..2], ["0", "0.0000"]);
+    assert_eq!(&first[..2], ["0", "0"]);
     // Inside the default release cage: 0.1 m each way around (2, 0, 0).
     for (axis, centre) in [2.0, 0.0, 0.0].iter().enumerate() {
         let v: f64 = first[2 + axis].parse().unwrap();
@@ -51,7 +51,7 @@ fn simulate_writes_tracks_flights_and_a_reloadable_scenario() {
     }
     assert_eq!(
         &first[5..8],
-        ["0.0000", "0.0000", "0.0000"],
+        ["0.000000", "0.000000", "0.000000"],
         "starts at rest"
     );
     for line in tracks.lines().skip(1) {
@@ -217,7 +217,7 @@ fn compete_writes_its_table() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next(),
-        Some("strategy,meander,flights,success_pct,ci_low,ci_high,relative_time_median")
+        Some("strategy,meander,flights,successes,success_pct,ci_low,ci_high,relative_time_median")
     );
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 8, "4 presets × 2 meanders");

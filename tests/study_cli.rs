@@ -182,12 +182,16 @@ fn small_study_runs_end_to_end() {
 
     let eer = std::fs::read_to_string(out.join("eer.csv")).unwrap();
     assert_eq!(
-        eer.lines().nth(1),
+        eer.lines().next(),
         Some("condition,distance_m,eer_mean,eer_std,n_flights")
     );
+    // The EER tables are over the flights that reached the source, which at 6 flights per
+    // condition may be none: a header and no rows.
+    for f in ["eer_truth.csv", "flight_eer.csv"] {
+        let text = std::fs::read_to_string(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(!text.is_empty() && !text.starts_with('#'), "{f}: no header");
+    }
     for f in [
-        "eer_truth.csv",
-        "flight_eer.csv",
         "segmentation.csv",
         "fit.csv",
         "table1.csv",

@@ -252,7 +252,8 @@ fn a_cell_flies_the_same_flights_as_simulate_with_its_seed_and_scenario() {
         assert_eq!(cols[0], f["flight"]);
         assert_eq!(cols[1], f["outcome"]);
         let duration: f64 = f["duration_s"].parse().unwrap();
-        assert_eq!(cols[2], format!("{duration:.4}"));
+        // simulate prints the duration as its shortest round-trip decimal: the same f64.
+        assert_eq!(cols[2].parse::<f64>().unwrap(), duration);
         n += 1;
     }
     assert_eq!((n, flights.len()), (6, 6));

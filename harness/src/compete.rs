@@ -15,9 +15,9 @@ use crate::runner;
 use crate::scenario::Scenario;
 use crate::stats::median;
 use crate::stats::wilson::SuccessPct;
+use crate::table::{Column, Digits, Kind, Schema, Table, Values};
 use mothnav_navigator::Preset;
 use std::fmt::Write as _;
-use std::io::{self, Write};
 
 /// Default meander amplitudes (wind turbulence intensities): a calm 3 %, the 10 % of the
 /// default tunnel (`WindConfig::default`) and two more turbulent flows.
@@ -126,25 +126,83 @@ pub fn compete(
     Ok(rows)
 }
 
-/// Writes `strategy,meander,flights,success_pct,ci_low,ci_high,relative_time_median`
-/// (the median empty when no flight succeeded).
-pub fn write_compete_csv(w: &mut dyn Write, rows: &[CompeteRow]) -> io::Result<()> {
-    writeln!(
-        w,
-        "strategy,meander,flights,success_pct,ci_low,ci_high,relative_time_median"
-    )?;
-    for r in rows {
-        write!(
-            w,
-            "{},{},{},{:.2},{:.2},{:.2},",
-            r.strategy, r.meander, r.flights, r.success_pct, r.ci_low, r.ci_high
-        )?;
-        match r.relative_time_median {
-            Some(t) => writeln!(w, "{t:.4}")?,
-            None => writeln!(w)?,
-        }
-    }
-    Ok(())
+/// The competition table: one row per strategy and meander amplitude (`compete`, `study`).
+pub static COMPETE: Schema = Schema {
+    name: "compete",
+    doc: "One row per strategy preset and meander amplitude: MothPy's strategy competition in \
+          the undisturbed tunnel, every cell on the same seed.",
+    columns: &[
+        Column {
+            name: "strategy",
+            kind: Kind::Text,
+            unit: "",
+            doc: "strategy preset",
+        },
+        Column {
+            name: "meander",
+            kind: Kind::Float(Digits::Shortest),
+            unit: "",
+            doc: "meander amplitude: the wind's turbulence intensity",
+        },
+        Column {
+            name: "flights",
+            kind: Kind::Int,
+            unit: "",
+            doc: "flights flown",
+        },
+        Column {
+            name: "successes",
+            kind: Kind::Int,
+            unit: "",
+            doc: "flights that reached the source",
+        },
+        Column {
+            name: "success_pct",
+            kind: Kind::Float(Digits::Fixed(2)),
+            unit: "%",
+            doc: "100 · successes / flights",
+        },
+        Column {
+            name: "ci_low",
+            kind: Kind::Float(Digits::Fixed(2)),
+            unit: "%",
+            doc: "lower end of the 95 % Wilson interval",
+        },
+        Column {
+            name: "ci_high",
+            kind: Kind::Float(Digits::Fixed(2)),
+            unit: "%",
+            doc: "upper end of the 95 % Wilson interval",
+        },
+        Column {
+            name: "relative_time_median",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "",
+            doc: "median T/τ of the successful flights (empty without any)",
+        },
+    ],
+};
+
+/// The competition's cells as a [`COMPETE`] table.
+pub fn compete_table(rows: &[CompeteRow]) -> Table {
+    let f = |g: &dyn Fn(&CompeteRow) -> f64| Values::floats(rows.iter().map(g));
+    let n =
+        |g: &dyn Fn(&CompeteRow) -> usize| Values::Int(rows.iter().map(|r| g(r) as i64).collect());
+    Table::new(&COMPETE)
+        .with(
+            "strategy",
+            Values::Text(rows.iter().map(|r| Some(r.strategy.to_string())).collect()),
+        )
+        .with("meander", f(&|r| r.meander))
+        .with("flights", n(&|r| r.flights))
+        .with("successes", n(&|r| r.successes))
+        .with("success_pct", f(&|r| r.success_pct))
+        .with("ci_low", f(&|r| r.ci_low))
+        .with("ci_high", f(&|r| r.ci_high))
+        .with(
+            "relative_time_median",
+            Values::Float(rows.iter().map(|r| r.relative_time_median).collect()),
+        )
 }
 
 /// The competition as a markdown table, with a line saying what the columns are.
@@ -197,11 +255,13 @@ mod tests {
             assert_eq!(r.relative_time_median.is_some(), r.successes > 0);
         }
         let mut csv = Vec::new();
-        write_compete_csv(&mut csv, &rows).unwrap();
+        compete_table(&rows)
+            .write(crate::table::Format::Csv, &mut csv)
+            .unwrap();
         let text = String::from_utf8(csv).unwrap();
         assert_eq!(text.lines().count(), 9);
         assert!(text.starts_with(
-            "strategy,meander,flights,success_pct,ci_low,ci_high,relative_time_median\n"
+            "strategy,meander,flights,successes,success_pct,ci_low,ci_high,relative_time_median\n"
         ));
         assert_eq!(compete_markdown(&rows, 5).matches("\n| ").count(), 9);
     }

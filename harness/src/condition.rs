@@ -1,5 +1,6 @@
 //! The two flow conditions of the wind-tunnel experiment.
 
+use crate::table::Values;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -24,6 +25,19 @@ impl Condition {
             Condition::Undisturbed => "undisturbed",
             Condition::Disturbed => "disturbed",
         }
+    }
+}
+
+/// The names of the conditions in files, in code order.
+pub const CONDITION_NAMES: &[&str] = &["undisturbed", "disturbed"];
+
+/// Conditions as a category column of a table ([`CONDITION_NAMES`]).
+pub fn condition_values(conditions: impl Iterator<Item = Condition>) -> Values {
+    Values::Category {
+        codes: conditions
+            .map(|c| u8::from(c == Condition::Disturbed))
+            .collect(),
+        levels: CONDITION_NAMES,
     }
 }
 

@@ -23,10 +23,12 @@
 //! far − near EER, and Spearman's ρ between centre distance and the mean curve.
 
 use crate::condition::Condition;
+use crate::condition::condition_values;
 use crate::error::{ScenarioError, check_range};
 use crate::label::Label;
 use crate::labels::LabelledFlight;
 use crate::stats::rank::{TestResult, mann_whitney_u, spearman, wilcoxon_signed_rank};
+use crate::table::{Column, Digits, Kind, Schema, Table, Values};
 use serde::Serialize;
 
 /// The one-line definition printed in every EER output, for the grid `cfg`.
@@ -314,46 +316,141 @@ pub fn analyse(flights: &[LabelledFlight], cfg: &EerConfig) -> EerAnalysis {
     }
 }
 
-/// Writes `eer.csv`: the definition as a `#` comment line, then
-/// `condition,distance_m,eer_mean,eer_std,n_flights`.
-pub fn write_curve_csv(w: &mut dyn std::io::Write, a: &EerAnalysis) -> std::io::Result<()> {
-    writeln!(w, "# {}", definition(&a.config))?;
-    writeln!(w, "condition,distance_m,eer_mean,eer_std,n_flights")?;
-    for r in &a.curve {
-        writeln!(
-            w,
-            "{},{:.3},{:.6},{:.6},{}",
-            r.condition, r.distance_m, r.eer_mean, r.eer_std, r.n_flights
-        )?;
-    }
-    Ok(())
+/// The EER curve (`eer.csv`; the definition is in the report beside it, [`definition`]).
+pub static EER_CURVE: Schema = Schema {
+    name: "eer",
+    doc: "EER(d) per condition and annulus centre d: the share of samples labelled explore \
+          among a flight's samples within ±half-width of distance d from the source, mean and \
+          standard deviation over the flights that have samples there.",
+    columns: &[
+        Column {
+            name: "condition",
+            kind: Kind::Category,
+            unit: "",
+            doc: "flow condition: undisturbed or disturbed",
+        },
+        Column {
+            name: "distance_m",
+            kind: Kind::Float(Digits::Fixed(3)),
+            unit: "m",
+            doc: "annulus centre d, distance from the source",
+        },
+        Column {
+            name: "eer_mean",
+            kind: Kind::Float(Digits::Fixed(6)),
+            unit: "",
+            doc: "mean EER(d) over flights",
+        },
+        Column {
+            name: "eer_std",
+            kind: Kind::Float(Digits::Fixed(6)),
+            unit: "",
+            doc: "standard deviation of EER(d) over flights",
+        },
+        Column {
+            name: "n_flights",
+            kind: Kind::Int,
+            unit: "",
+            doc: "flights with samples in the annulus",
+        },
+    ],
+};
+
+/// The per-flight EER summaries (`flight_eer.csv`).
+pub static FLIGHT_EER: Schema = Schema {
+    name: "flight_eer",
+    doc: "One row per flight: the mean of EER(d) over the annulus centres the flight reaches; \
+          near: centres below the near distance, far: at or beyond it. Empty where the flight \
+          does not reach the range.",
+    columns: &[
+        Column {
+            name: "condition",
+            kind: Kind::Category,
+            unit: "",
+            doc: "flow condition: undisturbed or disturbed",
+        },
+        Column {
+            name: "flight",
+            kind: Kind::Id,
+            unit: "",
+            doc: "flight identifier",
+        },
+        Column {
+            name: "mean_eer",
+            kind: Kind::Float(Digits::Fixed(6)),
+            unit: "",
+            doc: "mean EER over the centres the flight reaches",
+        },
+        Column {
+            name: "near_eer",
+            kind: Kind::Float(Digits::Fixed(6)),
+            unit: "",
+            doc: "mean EER over the near centres",
+        },
+        Column {
+            name: "far_eer",
+            kind: Kind::Float(Digits::Fixed(6)),
+            unit: "",
+            doc: "mean EER over the far centres",
+        },
+        Column {
+            name: "n_samples",
+            kind: Kind::Int,
+            unit: "",
+            doc: "labelled samples of the flight",
+        },
+    ],
+};
+
+/// The curve of `a` as an [`EER_CURVE`] table.
+pub fn curve_table(a: &EerAnalysis) -> Table {
+    Table::new(&EER_CURVE)
+        .with(
+            "condition",
+            condition_values(a.curve.iter().map(|r| r.condition)),
+        )
+        .with(
+            "distance_m",
+            Values::floats(a.curve.iter().map(|r| r.distance_m)),
+        )
+        .with(
+            "eer_mean",
+            Values::floats(a.curve.iter().map(|r| r.eer_mean)),
+        )
+        .with("eer_std", Values::floats(a.curve.iter().map(|r| r.eer_std)))
+        .with(
+            "n_flights",
+            Values::Int(a.curve.iter().map(|r| r.n_flights as i64).collect()),
+        )
 }
 
-/// Writes `flight_eer.csv`: `condition,flight,mean_eer,near_eer,far_eer,n_samples` (empty where
-/// the flight does not reach the range).
-pub fn write_flights_csv(
-    w: &mut dyn std::io::Write,
-    flights: &[FlightSummary],
-) -> std::io::Result<()> {
-    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
-    writeln!(
-        w,
-        "# per-flight mean of EER(d) over the annulus centres the flight reaches; near: centres < near_m, far: >= near_m"
-    )?;
-    writeln!(w, "condition,flight,mean_eer,near_eer,far_eer,n_samples")?;
-    for f in flights {
-        writeln!(
-            w,
-            "{},{},{},{},{},{}",
-            f.condition,
-            f.flight,
-            opt(f.mean_eer),
-            opt(f.near_eer),
-            opt(f.far_eer),
-            f.n_samples
-        )?;
-    }
-    Ok(())
+/// The per-flight summaries as a [`FLIGHT_EER`] table.
+pub fn flights_table(flights: &[FlightSummary]) -> Table {
+    Table::new(&FLIGHT_EER)
+        .with(
+            "condition",
+            condition_values(flights.iter().map(|f| f.condition)),
+        )
+        .with(
+            "flight",
+            Values::ids(flights.iter().map(|f| f.flight.as_str())),
+        )
+        .with(
+            "mean_eer",
+            Values::Float(flights.iter().map(|f| f.mean_eer).collect()),
+        )
+        .with(
+            "near_eer",
+            Values::Float(flights.iter().map(|f| f.near_eer).collect()),
+        )
+        .with(
+            "far_eer",
+            Values::Float(flights.iter().map(|f| f.far_eer).collect()),
+        )
+        .with(
+            "n_samples",
+            Values::Int(flights.iter().map(|f| f.n_samples as i64).collect()),
+        )
 }
 
 /// Arithmetic mean (`None` when empty).
@@ -371,6 +468,7 @@ fn mean_std(values: &[f64]) -> Option<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::table::Format;
 
     /// Centres 0.1, 0.2, 0.3 m with ±0.06 m annuli.
     fn grid() -> EerConfig {
@@ -520,13 +618,12 @@ mod tests {
     }
 
     #[test]
-    fn csv_has_the_documented_header_and_definition() {
+    fn csv_has_the_documented_header_on_line_one() {
         let a = analyse(&hand_made(), &grid());
         let mut out = Vec::new();
-        write_curve_csv(&mut out, &a).unwrap();
+        curve_table(&a).write(Format::Csv, &mut out).unwrap();
         let text = String::from_utf8(out).unwrap();
         let mut lines = text.lines();
-        assert!(lines.next().unwrap().starts_with("# EER(d) = share"));
         assert_eq!(
             lines.next().unwrap(),
             "condition,distance_m,eer_mean,eer_std,n_flights"

@@ -3,8 +3,10 @@
 
 use crate::condition::Condition;
 use crate::label::Label;
-use crate::tracks::{Track, TrackError, parse_phase};
+use crate::table::{Column, Digits, Kind, Schema, Table, Values};
+use crate::tracks::{PHASE_NAMES, Track, TrackError, Where, for_each_parquet_row, parse_phase};
 use std::collections::HashMap;
+use std::path::Path;
 
 /// One flight's labelled samples, reduced to what EER needs.
 #[derive(Clone, Debug, PartialEq)]
@@ -46,8 +48,133 @@ pub struct LabelRow {
     pub t: f64,
     /// The label (`wait` rows are dropped when read).
     pub label: Label,
-    /// 1-based line in the labels file, for error messages.
-    pub line: u64,
+    /// Where in the labels file the row is, for error messages.
+    pub place: Where,
+}
+
+/// The labels table: one row per labelled sample. Written by `segment`, read by `eer`.
+pub static LABELS: Schema = Schema {
+    name: "labels",
+    doc: "One row per sample of a segmented flight, in the order of the tracks file.",
+    columns: &[
+        Column {
+            name: "flight",
+            kind: Kind::Id,
+            unit: "",
+            doc: "flight identifier, as in the tracks file",
+        },
+        Column {
+            name: "t",
+            kind: Kind::Float(Digits::Shortest),
+            unit: "s",
+            doc: "sample time, as in the tracks file (exact)",
+        },
+        Column {
+            name: "phase",
+            kind: Kind::Category,
+            unit: "",
+            doc: "segment label: exploit (low velocity dispersion) or explore (casting)",
+        },
+    ],
+};
+
+/// A labels table of `flights`, each a flight identifier with its sample times and labels.
+pub fn labels_table<'a>(
+    flights: impl Iterator<Item = (&'a str, &'a [f64], &'a [Label])> + Clone,
+) -> Table {
+    let ids = flights
+        .clone()
+        .flat_map(|(flight, t, _)| std::iter::repeat_n(flight, t.len()));
+    let times = flights.clone().flat_map(|(_, t, _)| t.iter().copied());
+    let codes = flights
+        .flat_map(|(_, _, labels)| labels.iter())
+        .map(|l| match l {
+            Label::Exploit => 1,
+            Label::Explore => 2,
+        })
+        .collect();
+    Table::new(&LABELS)
+        .with("flight", Values::ids(ids))
+        .with("t", Values::floats(times))
+        .with(
+            "phase",
+            Values::Category {
+                codes,
+                levels: PHASE_NAMES,
+            },
+        )
+}
+
+/// Per-flight label rows in file order, whatever the file format.
+struct LabelsBuilder {
+    origin: String,
+    flights: Vec<(String, Vec<LabelRow>)>,
+    index: HashMap<String, usize>,
+}
+
+impl LabelsBuilder {
+    fn push(&mut self, place: Where, flight: &str, t: f64, phase: &str) -> Result<(), TrackError> {
+        let phase = parse_phase(phase).ok_or_else(|| {
+            TrackError::new(
+                &self.origin,
+                place,
+                Some("phase"),
+                format!("`{phase}` is not a phase (expected explore, exploit or wait)"),
+            )
+        })?;
+        let slot = match self.index.get(flight) {
+            Some(&slot) => slot,
+            None => {
+                self.flights.push((flight.to_string(), Vec::new()));
+                self.index
+                    .insert(flight.to_string(), self.flights.len() - 1);
+                self.flights.len() - 1
+            }
+        };
+        if let Some(label) = Label::of_phase(phase) {
+            self.flights[slot].1.push(LabelRow { t, label, place });
+        }
+        Ok(())
+    }
+
+    /// The labels read, or an error at `header` (where the rows were expected) if there are none.
+    fn finish(self, header: Where) -> Result<Vec<(String, Vec<LabelRow>)>, TrackError> {
+        if self.flights.is_empty() {
+            return Err(TrackError::new(
+                &self.origin,
+                header,
+                None,
+                "no labels: the file has a header but no rows".into(),
+            ));
+        }
+        Ok(self.flights)
+    }
+}
+
+/// Reads a labels file by its extension: `.parquet` (columns `flight,t,phase` typed as in
+/// [`LABELS`]) or CSV (anything else, see [`parse_labels_csv`]).
+pub fn read_labels(path: &Path) -> Result<Vec<(String, Vec<LabelRow>)>, TrackError> {
+    let origin = path.display().to_string();
+    if path.extension().and_then(|e| e.to_str()) == Some("parquet") {
+        return read_labels_parquet(path);
+    }
+    let file = std::fs::File::open(path)
+        .map_err(|e| TrackError::new(&origin, Where::File, None, format!("cannot open: {e}")))?;
+    parse_labels_csv(file, &origin)
+}
+
+/// Reads a labels Parquet file; errors name the file, the 1-based row and the column.
+fn read_labels_parquet(path: &Path) -> Result<Vec<(String, Vec<LabelRow>)>, TrackError> {
+    let origin = path.display().to_string();
+    let mut builder = LabelsBuilder {
+        origin: origin.clone(),
+        flights: Vec::new(),
+        index: HashMap::new(),
+    };
+    for_each_parquet_row(path, &["flight", "t", "phase"], &mut |place, row| {
+        builder.push(place, &row.id(0)?, row.number(1)?, row.text(2)?)
+    })?;
+    builder.finish(Where::File)
 }
 
 /// Reads a labels file `flight,t,phase` (phase `explore|exploit|wait`; other columns ignored;
@@ -56,11 +183,8 @@ pub fn parse_labels_csv(
     input: impl std::io::Read,
     origin: &str,
 ) -> Result<Vec<(String, Vec<LabelRow>)>, TrackError> {
-    let err = |line: Option<u64>, column: Option<&str>, message: String| TrackError {
-        origin: origin.to_string(),
-        line,
-        column: column.map(str::to_string),
-        message,
+    let err = |place: Where, column: Option<&str>, message: String| {
+        TrackError::new(origin, place, column, message)
     };
     let crate::tracks::CsvInput {
         mut reader,
@@ -70,7 +194,7 @@ pub fn parse_labels_csv(
     let col = |name: &str| {
         header.iter().position(|h| h == name).ok_or_else(|| {
             err(
-                Some(header_line),
+                Where::Line(header_line),
                 Some(name),
                 format!(
                     "required column is missing (header has: {})",
@@ -80,21 +204,24 @@ pub fn parse_labels_csv(
         })
     };
     let (c_flight, c_t, c_phase) = (col("flight")?, col("t")?, col("phase")?);
-    let mut flights: Vec<(String, Vec<LabelRow>)> = Vec::new();
-    let mut index: HashMap<String, usize> = HashMap::new();
+    let mut builder = LabelsBuilder {
+        origin: origin.to_string(),
+        flights: Vec::new(),
+        index: HashMap::new(),
+    };
     for record in reader.records() {
         let record = record.map_err(|e| {
             err(
-                e.position().map(|p| p.line()),
+                e.position().map_or(Where::File, |p| Where::Line(p.line())),
                 None,
                 format!("malformed CSV: {e}"),
             )
         })?;
-        let line = record.position().map_or(0, |p| p.line());
+        let place = Where::Line(record.position().map_or(0, |p| p.line()));
         let field = |i: usize, name: &str| {
             record
                 .get(i)
-                .ok_or_else(|| err(Some(line), Some(name), "value is missing".into()))
+                .ok_or_else(|| err(place, Some(name), "value is missing".into()))
         };
         let flight = field(c_flight, "flight")?;
         let text = field(c_t, "t")?;
@@ -102,38 +229,10 @@ pub fn parse_labels_csv(
             .parse()
             .ok()
             .filter(|t: &f64| t.is_finite())
-            .ok_or_else(|| {
-                err(
-                    Some(line),
-                    Some("t"),
-                    format!("`{text}` is not a finite number"),
-                )
-            })?;
-        let phase_text = field(c_phase, "phase")?;
-        let phase = parse_phase(phase_text).ok_or_else(|| {
-            err(
-                Some(line),
-                Some("phase"),
-                format!("`{phase_text}` is not a phase (expected explore, exploit or wait)"),
-            )
-        })?;
-        let slot = *index.entry(flight.to_string()).or_insert_with(|| {
-            flights.push((flight.to_string(), Vec::new()));
-            flights.len() - 1
-        });
-        let Some(label) = Label::of_phase(phase) else {
-            continue;
-        };
-        flights[slot].1.push(LabelRow { t, label, line });
+            .ok_or_else(|| err(place, Some("t"), format!("`{text}` is not a finite number")))?;
+        builder.push(place, flight, t, field(c_phase, "phase")?)?;
     }
-    if flights.is_empty() {
-        return Err(err(
-            Some(header_line),
-            None,
-            "no labels: the file has a header but no rows".into(),
-        ));
-    }
-    Ok(flights)
+    builder.finish(Where::Line(header_line))
 }
 
 /// Largest time difference, s, at which a label and a track sample are the same sample (both
@@ -154,18 +253,15 @@ pub fn join_labels(
     fallback: Option<Condition>,
 ) -> Result<Vec<LabelledFlight>, TrackError> {
     let by_name: HashMap<&str, &Track> = tracks.iter().map(|t| (t.flight.as_str(), t)).collect();
-    let err = |line: u64, column: &str, message: String| TrackError {
-        origin: origin.to_string(),
-        line: Some(line),
-        column: Some(column.into()),
-        message,
+    let err = |place: Where, column: &str, message: String| {
+        TrackError::new(origin, place, Some(column), message)
     };
     let mut out = Vec::with_capacity(labels.len());
     for (flight, rows) in labels {
         let Some(first) = rows.first() else { continue };
         let track = by_name.get(flight.as_str()).ok_or_else(|| {
             err(
-                first.line,
+                first.place,
                 "flight",
                 format!("flight `{flight}` is not in the tracks file"),
             )
@@ -195,7 +291,7 @@ pub fn join_labels(
                 }
                 _ => {
                     return Err(err(
-                        row.line,
+                        row.place,
                         "t",
                         format!("flight `{flight}` has no tracked sample at t = {} s", row.t),
                     ));
@@ -223,6 +319,7 @@ pub fn from_phased_tracks(
             let phase = track.phase.as_ref().ok_or_else(|| TrackError {
                 origin: origin.to_string(),
                 line: None,
+                row: None,
                 column: Some("phase".into()),
                 message: "the file has no phase column: give a labels file as well (mothnav eer LABELS.csv TRACKS.csv)".into(),
             })?;
@@ -240,6 +337,7 @@ fn condition_of(
     track.condition.or(fallback).ok_or_else(|| TrackError {
         origin: origin.to_string(),
         line: None,
+        row: None,
         column: Some("condition".into()),
         message: format!("flight `{}` has no condition (no `condition` column); pass --condition undisturbed|disturbed", track.flight),
     })

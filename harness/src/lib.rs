@@ -10,13 +10,14 @@
 //! layers above it in this list, never from a later one.
 //!
 //! 1. **foundation** — the configuration error and range checks ([`error`]), the tunnel
-//!    geometry ([`tunnel`]), random streams ([`rng`]), staged output ([`output`]), the flow
+//!    geometry ([`tunnel`]), random streams ([`rng`]), staged output ([`output`]), output tables as CSV or Parquet ([`table`]), the flow
 //!    condition ([`condition`]), progress reporting ([`progress`]) and plain statistics
 //!    ([`stats`]: pure numerics on slices, here rather than with the analysis because the
 //!    competition's Wilson interval uses it).
 //! 2. **world** — [`wind`], [`wake`], [`puffs`], [`plume`], [`sensor`]: the simulated tunnel,
 //!    each built from its own settings.
-//! 3. **tracks** — the track type and its files ([`tracks`]), labels files ([`labels`]), the
+//! 3. **tracks** — the track type and its files ([`tracks`]; Strand-Braid archives in
+//!    [`braidz`]), labels files ([`labels`]), the
 //!    stencil velocity ([`kinematics`]) and the one explore/exploit label type ([`label`]).
 //!    Plain data about flights, here rather than after the flights because a flight records
 //!    its track.
@@ -37,6 +38,7 @@ pub mod output;
 pub mod progress;
 pub mod rng;
 pub mod stats;
+pub mod table;
 pub mod tunnel;
 
 // 2. world
@@ -47,6 +49,7 @@ pub mod wake;
 pub mod wind;
 
 // 3. tracks
+pub mod braidz;
 pub mod kinematics;
 pub mod label;
 pub mod labels;

@@ -9,7 +9,7 @@
 //! time-mean concentration profile. `docs/calibration.md` states the targets these statistics
 //! are compared with and their sources.
 
-use crate::condition::Condition;
+use crate::condition::{Condition, condition_values};
 use crate::error::ScenarioError;
 use crate::plume::Plume;
 use crate::progress::Progress;
@@ -17,7 +17,7 @@ use crate::rng::{Domain, stream};
 use crate::scenario::Scenario;
 use crate::sensor::Sensor;
 use crate::stats::{median, quantile};
-use std::io::{self, Write};
+use crate::table::{Column, Digits, Kind, Schema, Table, Values};
 
 /// Downwind distances of the probe grid, m.
 pub const PROBE_X: [f64; 5] = [0.25, 0.5, 1.0, 1.5, 2.0];
@@ -31,11 +31,107 @@ pub const WIDTH_HALF_SPAN: f64 = 0.45;
 /// Spacing of the width probe lines, m: a fifth of the narrowest default plume width near the
 /// source, so the second moment's quadrature error is far below its sampling error.
 pub const WIDTH_SPACING: f64 = 0.01;
-/// The header of `plume_stats.csv`.
-pub const STATS_HEADER: &str = "condition,x,y,z,intermittency,whiff_rate_hz,whiff_median_s,\
-                                blank_median_s,blank_p90_s,mean_concentration";
-/// The header of `plume_width.csv`.
-pub const WIDTH_HEADER: &str = "condition,x,sigma_y_m,sigma_z_m";
+/// The probe table of `plume-stats` (`plume_stats.csv`); its header is issue 10's.
+pub static PLUME_STATS: Schema = Schema {
+    name: "plume_stats",
+    doc: "One row per probe of the grid (x outer, then y, then z) and condition: what a \
+          stationary probe senses through the navigator's sensor after the warm-up.",
+    columns: &[
+        Column {
+            name: "condition",
+            kind: Kind::Category,
+            unit: "",
+            doc: "flow condition",
+        },
+        Column {
+            name: "x",
+            kind: Kind::Float(Digits::Shortest),
+            unit: "m",
+            doc: "probe's downwind distance from the source",
+        },
+        Column {
+            name: "y",
+            kind: Kind::Float(Digits::Shortest),
+            unit: "m",
+            doc: "probe's crosswind position",
+        },
+        Column {
+            name: "z",
+            kind: Kind::Float(Digits::Shortest),
+            unit: "m",
+            doc: "probe's height",
+        },
+        Column {
+            name: "intermittency",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "",
+            doc: "share of samples with odor detected",
+        },
+        Column {
+            name: "whiff_rate_hz",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "Hz",
+            doc: "whiffs beginning per second of record",
+        },
+        Column {
+            name: "whiff_median_s",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "s",
+            doc: "median duration of the complete whiffs (empty without any)",
+        },
+        Column {
+            name: "blank_median_s",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "s",
+            doc: "median duration of the complete blanks (empty without any)",
+        },
+        Column {
+            name: "blank_p90_s",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "s",
+            doc: "90th percentile of the complete blank durations (empty without any)",
+        },
+        Column {
+            name: "mean_concentration",
+            kind: Kind::Float(Digits::Shortest),
+            unit: "",
+            doc: "time-mean of the true (noiseless) concentration, plume units",
+        },
+    ],
+};
+
+/// The width table of `plume-stats` (`plume_width.csv`); its header is issue 10's.
+pub static PLUME_WIDTH: Schema = Schema {
+    name: "plume_width",
+    doc: "One row per downwind distance of the grid and condition: the plume's width as the \
+          second central moment of the time-mean concentration across finer probe lines.",
+    columns: &[
+        Column {
+            name: "condition",
+            kind: Kind::Category,
+            unit: "",
+            doc: "flow condition",
+        },
+        Column {
+            name: "x",
+            kind: Kind::Float(Digits::Shortest),
+            unit: "m",
+            doc: "downwind distance from the source",
+        },
+        Column {
+            name: "sigma_y_m",
+            kind: Kind::Float(Digits::Fixed(5)),
+            unit: "m",
+            doc: "crosswind standard deviation of the time-mean concentration at z = 0 (empty where it is zero along the line)",
+        },
+        Column {
+            name: "sigma_z_m",
+            kind: Kind::Float(Digits::Fixed(5)),
+            unit: "m",
+            doc: "vertical standard deviation of the time-mean concentration at y = 0 (empty where it is zero along the line)",
+        },
+    ],
+};
 
 /// Whiffs and blanks of one binary detection series, with the runs cut by the ends of the
 /// record (whose true durations are unknown) kept apart from the complete ones.
@@ -308,59 +404,48 @@ pub fn measure(
     })
 }
 
-/// Writes `plume_stats.csv` rows (header [`STATS_HEADER`]) for every measured condition;
-/// undefined durations (no complete whiff or blank) are empty fields.
-pub fn write_stats_csv(w: &mut dyn Write, all: &[PlumeStats]) -> io::Result<()> {
-    writeln!(w, "{STATS_HEADER}")?;
-    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.4}"));
-    for s in all {
-        for p in &s.probes {
-            let [x, y, z] = p.position;
-            writeln!(
-                w,
-                "{},{x},{y},{z},{:.4},{:.4},{},{},{},{:.6e}",
-                s.condition,
-                p.intermittency,
-                p.whiff_rate_hz,
-                opt(p.whiff_median_s),
-                opt(p.blank_median_s),
-                opt(p.blank_p90_s),
-                p.mean_concentration
-            )?;
-        }
-    }
-    Ok(())
+/// Every measured condition's probes as a [`PLUME_STATS`] table; undefined durations (no
+/// complete whiff or blank) are empty.
+pub fn stats_table(all: &[PlumeStats]) -> Table {
+    let rows: Vec<(Condition, &ProbeStats)> = all
+        .iter()
+        .flat_map(|s| s.probes.iter().map(move |p| (s.condition, p)))
+        .collect();
+    let f = |g: &dyn Fn(&ProbeStats) -> Option<f64>| {
+        Values::Float(rows.iter().map(|(_, p)| g(p)).collect())
+    };
+    Table::new(&PLUME_STATS)
+        .with("condition", condition_values(rows.iter().map(|r| r.0)))
+        .with("x", f(&|p| Some(p.position[0])))
+        .with("y", f(&|p| Some(p.position[1])))
+        .with("z", f(&|p| Some(p.position[2])))
+        .with("intermittency", f(&|p| Some(p.intermittency)))
+        .with("whiff_rate_hz", f(&|p| Some(p.whiff_rate_hz)))
+        .with("whiff_median_s", f(&|p| p.whiff_median_s))
+        .with("blank_median_s", f(&|p| p.blank_median_s))
+        .with("blank_p90_s", f(&|p| p.blank_p90_s))
+        .with("mean_concentration", f(&|p| Some(p.mean_concentration)))
 }
 
-/// Writes `plume_width.csv` rows (header [`WIDTH_HEADER`]); a width is empty where the mean
-/// concentration is zero along the whole line.
-pub fn write_width_csv(w: &mut dyn Write, all: &[PlumeStats]) -> io::Result<()> {
-    writeln!(w, "{WIDTH_HEADER}")?;
-    let num = |v: f64| {
-        if v.is_finite() {
-            format!("{v:.5}")
-        } else {
-            String::new()
-        }
-    };
-    for s in all {
-        for r in &s.widths {
-            writeln!(
-                w,
-                "{},{},{},{}",
-                s.condition,
-                r.x,
-                num(r.sigma_y_m),
-                num(r.sigma_z_m)
-            )?;
-        }
-    }
-    Ok(())
+/// Every measured condition's widths as a [`PLUME_WIDTH`] table; a width is empty where the
+/// mean concentration is zero along the whole line (not finite).
+pub fn width_table(all: &[PlumeStats]) -> Table {
+    let rows: Vec<(Condition, &WidthRow)> = all
+        .iter()
+        .flat_map(|s| s.widths.iter().map(move |w| (s.condition, w)))
+        .collect();
+    let f = |g: fn(&WidthRow) -> f64| Values::floats(rows.iter().map(|(_, w)| g(w)));
+    Table::new(&PLUME_WIDTH)
+        .with("condition", condition_values(rows.iter().map(|r| r.0)))
+        .with("x", f(|w| w.x))
+        .with("sigma_y_m", f(|w| w.sigma_y_m))
+        .with("sigma_z_m", f(|w| w.sigma_z_m))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::table::Format;
 
     fn series(s: &str) -> Vec<bool> {
         s.chars().map(|c| c == '1').collect()
@@ -450,17 +535,21 @@ mod tests {
                 turbulence_intensity: [0.01; 3],
             }],
         };
+        // Issue 10's headers, exactly; undefined values empty.
         let mut out = Vec::new();
-        write_stats_csv(&mut out, std::slice::from_ref(&stats)).unwrap();
+        stats_table(std::slice::from_ref(&stats))
+            .write(Format::Csv, &mut out)
+            .unwrap();
         assert_eq!(
             String::from_utf8(out).unwrap(),
-            format!("{STATS_HEADER}\nundisturbed,1,0,0,0.5000,2.0000,0.1000,,,1.250000e1\n")
+            "condition,x,y,z,intermittency,whiff_rate_hz,whiff_median_s,blank_median_s,\
+             blank_p90_s,mean_concentration\nundisturbed,1,0,0,0.5000,2.0000,0.1000,,,12.5\n"
         );
         let mut out = Vec::new();
-        write_width_csv(&mut out, &[stats]).unwrap();
+        width_table(&[stats]).write(Format::Csv, &mut out).unwrap();
         assert_eq!(
             String::from_utf8(out).unwrap(),
-            format!("{WIDTH_HEADER}\nundisturbed,1,0.05000,\n")
+            "condition,x,sigma_y_m,sigma_z_m\nundisturbed,1,0.05000,\n"
         );
     }
 }

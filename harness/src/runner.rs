@@ -11,15 +11,16 @@
 
 use crate::condition::Condition;
 use crate::error::ScenarioError;
-use crate::flight::{Flight, FlightRecord};
+use crate::flight::{Flight, FlightRecord, Outcome};
 use crate::plume::Plume;
 use crate::progress::Progress;
 use crate::scenario::Scenario;
+use crate::table::{Column, Digits, Kind, Schema, Table, Values};
 use rayon::prelude::*;
 
 /// Where the flights of a run take off.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Release {
+pub enum Release {
     /// Each flight at its own point of the scenario's release cage
     /// ([`crate::flight::FlightConfig::takeoff_point`]).
     Cage,
@@ -51,8 +52,7 @@ pub fn simulate_range(
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<Vec<FlightRecord>, ScenarioError> {
-    validate_flight(scenario)?;
-    run(scenario, condition, Release::Cage, flights, seed, progress)
+    collect(scenario, condition, Release::Cage, flights, seed, progress)
 }
 
 /// As [`simulate`], but every flight starts at rest exactly at `release` (m, source-centred
@@ -65,14 +65,7 @@ pub fn simulate_from(
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<Vec<FlightRecord>, ScenarioError> {
-    validate_flight(scenario)?;
-    if !scenario.tunnel.contains(release) {
-        return Err(ScenarioError::Invalid {
-            key: "flight.release".into(),
-            message: format!("release point {release:?} m is outside the tunnel"),
-        });
-    }
-    run(
+    collect(
         scenario,
         condition,
         Release::At(release),
@@ -82,15 +75,8 @@ pub fn simulate_from(
     )
 }
 
-/// The plume realisation flight `index` flies in: flights are grouped by
-/// `flight.flights_per_plume` in index order (module docs).
-pub fn plume_realisation(scenario: &Scenario, index: usize) -> u64 {
-    (index / scenario.flight.flights_per_plume.max(1)) as u64
-}
-
-/// Flies flights `flights` in their plume groups, in parallel, collected in index order; a
-/// group the range cuts through flies only its flights inside the range.
-fn run(
+/// Every flight's record of flights `flights` of a run, in flight order.
+fn collect(
     scenario: &Scenario,
     condition: Condition,
     release: Release,
@@ -98,33 +84,127 @@ fn run(
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<Vec<FlightRecord>, ScenarioError> {
-    let per_plume = scenario.flight.flights_per_plume.max(1);
-    let groups: Vec<usize> = if flights.is_empty() {
-        Vec::new()
-    } else {
-        (flights.start / per_plume..flights.end.div_ceil(per_plume)).collect()
-    };
-    let results: Vec<Result<Vec<FlightRecord>, ScenarioError>> = groups
-        .into_par_iter()
-        .map(|g| {
-            let first = (g * per_plume).max(flights.start);
-            let last = ((g + 1) * per_plume).min(flights.end);
-            fly_group(
-                scenario,
-                condition,
-                release,
-                seed,
-                g as u64,
-                first..last,
-                progress,
-            )
-        })
-        .collect();
-    let mut records = Vec::with_capacity(flights.len());
-    for group in results {
-        records.extend(group?);
-    }
+    let mut records = Vec::with_capacity(flights.len().min(1 << 16));
+    simulate_streaming(
+        scenario,
+        condition,
+        release,
+        flights,
+        seed,
+        progress,
+        |group| group,
+        |group| {
+            records.extend(group);
+            Ok::<(), ScenarioError>(())
+        },
+    )?;
     Ok(records)
+}
+
+/// Most flights one run accepts: more would take years, so a larger number is taken for a typo.
+pub const MAX_FLIGHTS: usize = 1_000_000_000;
+
+/// As [`simulate`] or [`simulate_from`] (by `release`), streaming: flights are handed on as
+/// they finish, in flight order, so memory does not grow with `flights`.
+///
+/// Plume groups are flown a chunk at a time (two per worker thread) in parallel; `encode` runs
+/// on each group's records as soon as the group ends (in parallel too: e.g. formatting its rows
+/// for a file), and `sink` receives the encoded groups one by one in flight order, on the
+/// calling thread, while the next chunk is being flown. An error from `sink` stops the run at
+/// the next group.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "simulate_from's six settings plus the two stages of the stream"
+)]
+pub fn simulate_streaming<T: Send, E: From<ScenarioError>>(
+    scenario: &Scenario,
+    condition: Condition,
+    release: Release,
+    flights: std::ops::Range<usize>,
+    seed: u64,
+    progress: &dyn Progress,
+    encode: impl Fn(Vec<FlightRecord>) -> T + Sync,
+    mut sink: impl FnMut(T) -> Result<(), E>,
+) -> Result<(), E> {
+    validate_flight(scenario)?;
+    if flights.len() > MAX_FLIGHTS {
+        return Err(ScenarioError::Invalid {
+            key: "flights".into(),
+            message: format!(
+                "{} flights is more than the {MAX_FLIGHTS} one run accepts",
+                flights.len()
+            ),
+        }
+        .into());
+    }
+    if let Release::At(point) = release
+        && !scenario.tunnel.contains(point)
+    {
+        return Err(ScenarioError::Invalid {
+            key: "flight.release".into(),
+            message: format!("release point {point:?} m is outside the tunnel"),
+        }
+        .into());
+    }
+    let per_plume = scenario.flight.flights_per_plume.max(1);
+    // The plume groups the range touches; a group it cuts through flies only its flights
+    // inside the range.
+    let (first_group, groups) = if flights.is_empty() {
+        (0, 0)
+    } else {
+        (flights.start / per_plume, flights.end.div_ceil(per_plume))
+    };
+    let chunk = 2 * rayon::current_num_threads();
+    let fly = |g: usize| -> Result<T, ScenarioError> {
+        let first = (g * per_plume).max(flights.start);
+        let last = ((g + 1) * per_plume).min(flights.end);
+        let records = fly_group(
+            scenario,
+            condition,
+            release,
+            seed,
+            g as u64,
+            first..last,
+            progress,
+        )?;
+        Ok(encode(records))
+    };
+    let mut done: Vec<Result<T, ScenarioError>> = Vec::new();
+    let mut start = first_group;
+    loop {
+        let end = (start + chunk).min(groups);
+        let previous = std::mem::take(&mut done);
+        let fly_chunk = || (start..end).into_par_iter().map(&fly).collect::<Vec<_>>();
+        let (flown, written) = if rayon::current_thread_index().is_some() {
+            // Called from inside the pool (e.g. one of a fit's parallel runs): a helper thread
+            // waiting on the pool would block this worker while the pool waits on it, so the
+            // chunk is flown here, after the previous one is handed on.
+            let written = previous.into_iter().try_for_each(|group| sink(group?));
+            (fly_chunk(), written)
+        } else {
+            // Fly this chunk on the pool while this thread hands the previous one to `sink`.
+            std::thread::scope(|s| {
+                let flying = s.spawn(fly_chunk);
+                let written = previous.into_iter().try_for_each(|group| sink(group?));
+                let flown = flying
+                    .join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+                (flown, written)
+            })
+        };
+        written?;
+        if start == groups {
+            return Ok(());
+        }
+        done = flown;
+        start = end;
+    }
+}
+
+/// The plume realisation flight `index` flies in: flights are grouped by
+/// `flight.flights_per_plume` in index order (module docs).
+pub fn plume_realisation(scenario: &Scenario, index: usize) -> u64 {
+    (index / scenario.flight.flights_per_plume.max(1)) as u64
 }
 
 /// Checks the settings this module owns: `[sensor]` and `[flight]` (keys named in errors).
@@ -196,36 +276,88 @@ pub fn fly_together(
     steps
 }
 
-/// Writes the per-flight summaries as CSV: `flight,outcome,duration_s,path_length_m,
-/// relative_time` (`relative_time` empty when undefined, i.e. the source was not reached).
-pub fn write_flights_csv(
-    w: &mut dyn std::io::Write,
-    records: &[FlightRecord],
-) -> std::io::Result<()> {
-    writeln!(w, "flight,outcome,duration_s,path_length_m,relative_time")?;
-    for r in records {
-        write!(
-            w,
-            "{},{},{:.4},{:.5},",
-            r.track.flight,
-            r.outcome.as_str(),
-            r.duration_s,
-            r.path_length_m
-        )?;
-        match r.relative_time {
-            Some(rt) => writeln!(w, "{rt:.4}")?,
-            None => writeln!(w)?,
-        }
-    }
-    Ok(())
+/// The per-flight summaries table (`flights.csv` / `flights.parquet`).
+pub static FLIGHTS: Schema = Schema {
+    name: "flights",
+    doc: "One row per simulated flight, in flight order.",
+    columns: &[
+        Column {
+            name: "flight",
+            kind: Kind::Id,
+            unit: "",
+            doc: "flight index (the `flight` of the tracks)",
+        },
+        Column {
+            name: "outcome",
+            kind: Kind::Category,
+            unit: "",
+            doc: "source (reached the capture radius), left (the tunnel) or timeout",
+        },
+        Column {
+            name: "duration_s",
+            kind: Kind::Float(Digits::Shortest),
+            unit: "s",
+            doc: "time of the last sample",
+        },
+        Column {
+            name: "path_length_m",
+            kind: Kind::Float(Digits::Fixed(6)),
+            unit: "m",
+            doc: "distance flown",
+        },
+        Column {
+            name: "relative_time",
+            kind: Kind::Float(Digits::Fixed(6)),
+            unit: "",
+            doc: "MothPy's T/τ: flying time over straight-line time at the navigator's speed; \
+                  empty unless the source was reached",
+        },
+    ],
+};
+
+/// The outcomes' names in files, in code order.
+const OUTCOME_NAMES: &[&str] = &["source", "left", "timeout"];
+
+/// The per-flight summaries of `records` as a [`FLIGHTS`] table.
+pub fn flights_table(records: &[FlightRecord]) -> Table {
+    let code = |o: Outcome| {
+        OUTCOME_NAMES
+            .iter()
+            .position(|&n| n == o.as_str())
+            .unwrap_or(0) as u8
+    };
+    Table::new(&FLIGHTS)
+        .with(
+            "flight",
+            Values::Int(records.iter().map(|r| r.index as i64).collect()),
+        )
+        .with(
+            "outcome",
+            Values::Category {
+                codes: records.iter().map(|r| code(r.outcome)).collect(),
+                levels: OUTCOME_NAMES,
+            },
+        )
+        .with(
+            "duration_s",
+            Values::floats(records.iter().map(|r| r.duration_s)),
+        )
+        .with(
+            "path_length_m",
+            Values::floats(records.iter().map(|r| r.path_length_m)),
+        )
+        .with(
+            "relative_time",
+            Values::Float(records.iter().map(|r| r.relative_time).collect()),
+        )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::flight::Outcome;
     use crate::sensor::SensorConfig;
-    use crate::tracks::write_tracks_csv;
+    use crate::table::Format;
+    use crate::tracks::write_tracks;
 
     /// A scenario with short flights, small plume groups and a noiseless sensor.
     fn short_scenario() -> Scenario {
@@ -238,9 +370,9 @@ mod tests {
 
     fn output_bytes(records: &[FlightRecord]) -> Vec<u8> {
         let mut out = Vec::new();
-        write_flights_csv(&mut out, records).unwrap();
+        flights_table(records).write(Format::Csv, &mut out).unwrap();
         let tracks: Vec<_> = records.iter().map(|r| r.track.clone()).collect();
-        write_tracks_csv(&mut out, &tracks).unwrap();
+        write_tracks(Format::Csv, &mut out, &tracks).unwrap();
         out
     }
 
@@ -381,7 +513,9 @@ mod tests {
     fn flights_csv_has_the_documented_columns() {
         let records = simulate(&short_scenario(), Condition::Undisturbed, 2, 3, &()).unwrap();
         let mut out = Vec::new();
-        write_flights_csv(&mut out, &records).unwrap();
+        flights_table(&records)
+            .write(Format::Csv, &mut out)
+            .unwrap();
         let text = String::from_utf8(out).unwrap();
         let mut lines = text.lines();
         assert_eq!(

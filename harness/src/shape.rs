@@ -18,12 +18,12 @@
 //! axis' share of the positional variance by PCA of the pooled within-flight covariance
 //! ([`crate::stats::pca`], as the fit's PCA of measured tracks).
 
-use crate::condition::Condition;
+use crate::condition::{Condition, condition_values};
 use crate::stats::median;
 use crate::stats::pca::{axis_shares, pooled_covariance};
+use crate::table::{Column, Digits, Kind, Schema, Table, Values};
 use crate::tracks::Track;
 use mothnav_navigator::Phase;
-use std::io::{self, Write};
 
 /// Smallest crosswind excursion back from a turning point that counts as a reversal, m.
 pub const REVERSAL_MIN_M: f64 = 0.01;
@@ -180,37 +180,112 @@ impl ShapeSummary {
     }
 }
 
-/// The header of `flight_shape.csv`.
-pub const CSV_HEADER: &str = "condition,flights,duration_median_s,ground_speed_median_m_s,straightness_median,crosswind_range_median_m,vertical_range_median_m,casts_median,position_share_x,position_share_y,position_share_z";
+/// The flight-shape table of a study (`flight_shape.csv`); its header is issue 10's.
+pub static FLIGHT_SHAPE: Schema = Schema {
+    name: "flight_shape",
+    doc: "One row per condition: the shape of its successful flights (medians over flights, \
+          position shares of the pooled variance); an undefined value is empty.",
+    columns: &[
+        Column {
+            name: "condition",
+            kind: Kind::Category,
+            unit: "",
+            doc: "flow condition",
+        },
+        Column {
+            name: "flights",
+            kind: Kind::Int,
+            unit: "",
+            doc: "successful flights summarised",
+        },
+        Column {
+            name: "duration_median_s",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "s",
+            doc: "median time from take-off to the last sample",
+        },
+        Column {
+            name: "ground_speed_median_m_s",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "m/s",
+            doc: "median path length over duration",
+        },
+        Column {
+            name: "straightness_median",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "",
+            doc: "median net displacement over path length (1 = straight)",
+        },
+        Column {
+            name: "crosswind_range_median_m",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "m",
+            doc: "median max − min of y",
+        },
+        Column {
+            name: "vertical_range_median_m",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "m",
+            doc: "median max − min of z",
+        },
+        Column {
+            name: "casts_median",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "",
+            doc: "median number of crosswind reversals",
+        },
+        Column {
+            name: "position_share_x",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "",
+            doc: "share of the pooled within-flight positional variance along x",
+        },
+        Column {
+            name: "position_share_y",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "",
+            doc: "share along y",
+        },
+        Column {
+            name: "position_share_z",
+            kind: Kind::Float(Digits::Fixed(4)),
+            unit: "",
+            doc: "share along z",
+        },
+    ],
+};
 
-/// Writes `flight_shape.csv`: [`CSV_HEADER`], one row per summary; an undefined value is empty.
-pub fn write_csv(w: &mut dyn Write, rows: &[ShapeSummary]) -> io::Result<()> {
-    writeln!(w, "{CSV_HEADER}")?;
-    let f = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.4}"));
-    for r in rows {
-        let share = |a: usize| f(r.position_share.map(|s| s[a]));
-        writeln!(
-            w,
-            "{},{},{},{},{},{},{},{},{},{},{}",
-            r.condition,
-            r.flights,
-            f(r.duration_median_s),
-            f(r.ground_speed_median_m_s),
-            f(r.straightness_median),
-            f(r.crosswind_range_median_m),
-            f(r.vertical_range_median_m),
-            f(r.casts_median),
-            share(0),
-            share(1),
-            share(2),
-        )?;
-    }
-    Ok(())
+/// The summaries as a [`FLIGHT_SHAPE`] table, one row per summary.
+pub fn shape_table(rows: &[ShapeSummary]) -> Table {
+    let f = |g: &dyn Fn(&ShapeSummary) -> Option<f64>| Values::Float(rows.iter().map(g).collect());
+    let share = |a: usize| f(&|r: &ShapeSummary| r.position_share.map(|s| s[a]));
+    Table::new(&FLIGHT_SHAPE)
+        .with(
+            "condition",
+            condition_values(rows.iter().map(|r| r.condition)),
+        )
+        .with(
+            "flights",
+            Values::Int(rows.iter().map(|r| r.flights as i64).collect()),
+        )
+        .with("duration_median_s", f(&|r| r.duration_median_s))
+        .with("ground_speed_median_m_s", f(&|r| r.ground_speed_median_m_s))
+        .with("straightness_median", f(&|r| r.straightness_median))
+        .with(
+            "crosswind_range_median_m",
+            f(&|r| r.crosswind_range_median_m),
+        )
+        .with("vertical_range_median_m", f(&|r| r.vertical_range_median_m))
+        .with("casts_median", f(&|r| r.casts_median))
+        .with("position_share_x", share(0))
+        .with("position_share_y", share(1))
+        .with("position_share_z", share(2))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::table::Format;
 
     fn track(pos: Vec<[f64; 3]>, phase: Option<Vec<Phase>>) -> Track {
         Track {
@@ -296,10 +371,18 @@ mod tests {
         assert!((share[1] - sy / (sx + sy)).abs() < 1e-12);
         assert_eq!(share[2], 0.0);
         let mut out = Vec::new();
-        write_csv(&mut out, &[s]).unwrap();
+        shape_table(&[s]).write(Format::Csv, &mut out).unwrap();
         let text = String::from_utf8(out).unwrap();
         let mut lines = text.lines();
-        assert_eq!(lines.next(), Some(CSV_HEADER));
+        // Issue 10's header, exactly.
+        assert_eq!(
+            lines.next(),
+            Some(
+                "condition,flights,duration_median_s,ground_speed_median_m_s,straightness_median,\
+                 crosswind_range_median_m,vertical_range_median_m,casts_median,position_share_x,\
+                 position_share_y,position_share_z"
+            )
+        );
         assert!(
             lines
                 .next()

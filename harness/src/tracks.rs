@@ -6,10 +6,14 @@
 //! lines starting with `#` are comments. Rows of a flight need not be contiguous, but within a
 //! flight time must strictly increase. Every problem is reported with the file, line and column.
 
-use crate::condition::Condition;
+use crate::condition::{Condition, condition_values};
 use crate::error::{ScenarioError, check_count, check_range};
 use crate::kinematics::MIN_SAMPLES;
+use crate::table::parquet_file::{Cell, cell};
+use crate::table::{Column, Digits, Format, Kind, Schema, Table, Values, integer_id};
+use arrow_array::RecordBatchReader;
 use mothnav_navigator::Phase;
+use std::borrow::Cow;
 use std::collections::HashMap;
 use std::fmt;
 use std::io::{self, Read, Write};
@@ -80,8 +84,10 @@ pub fn parse_phase(text: &str) -> Option<Phase> {
 pub struct TrackError {
     /// The file (or other origin) that was read.
     pub origin: String,
-    /// 1-based line number, when the problem is on one line.
+    /// 1-based line number, when the problem is on one line of a text file.
     pub line: Option<u64>,
+    /// 1-based row, when the problem is in one row of a Parquet file.
+    pub row: Option<u64>,
     /// The column concerned, when there is one.
     pub column: Option<String>,
     /// What is wrong.
@@ -93,6 +99,9 @@ impl fmt::Display for TrackError {
         write!(f, "{}", self.origin)?;
         if let Some(line) = self.line {
             write!(f, ":{line}")?;
+        }
+        if let Some(row) = self.row {
+            write!(f, ": row {row}")?;
         }
         if let Some(column) = &self.column {
             write!(f, ": column `{column}`")?;
@@ -151,20 +160,31 @@ impl ReadOptions {
     }
 }
 
-/// Reads and validates a tracks file with the default options.
+/// Reads and validates a tracks file with the default options (see [`read_tracks_with`]).
+pub fn read_tracks(path: &Path) -> Result<Vec<Track>, TrackError> {
+    read_tracks_with(path, ReadOptions::default())
+}
+
+/// Reads and validates a tracks file, by its extension: `.parquet` (typed columns of the same
+/// names), `.braidz` (Strand-Braid, see [`crate::braidz`]) or CSV (anything else).
+pub fn read_tracks_with(path: &Path, options: ReadOptions) -> Result<Vec<Track>, TrackError> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("parquet") => read_tracks_parquet(path, options),
+        Some("braidz") => crate::braidz::read_braidz(path, options),
+        _ => read_tracks_csv_with(path, options),
+    }
+}
+
+/// Reads and validates a tracks CSV file with the default options.
 pub fn read_tracks_csv(path: &Path) -> Result<Vec<Track>, TrackError> {
     read_tracks_csv_with(path, ReadOptions::default())
 }
 
-/// Reads and validates a tracks file.
+/// Reads and validates a tracks CSV file.
 pub fn read_tracks_csv_with(path: &Path, options: ReadOptions) -> Result<Vec<Track>, TrackError> {
     let origin = path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|e| TrackError {
-        origin: origin.clone(),
-        line: None,
-        column: None,
-        message: format!("cannot open: {e}"),
-    })?;
+    let file = std::fs::File::open(path)
+        .map_err(|e| TrackError::new(&origin, Where::File, None, format!("cannot open: {e}")))?;
     parse_tracks_csv(file, &origin, options)
 }
 
@@ -180,12 +200,13 @@ struct Columns {
 }
 
 impl Columns {
-    fn from_header(
-        header: &csv::StringRecord,
+    /// Finds the columns among `names`; `err` locates a problem with the header.
+    fn from_names(
+        names: &[&str],
         err: &dyn Fn(Option<&str>, String) -> TrackError,
     ) -> Result<Self, TrackError> {
         let mut seen: HashMap<&str, usize> = HashMap::new();
-        for (i, name) in header.iter().enumerate() {
+        for (i, &name) in names.iter().enumerate() {
             if seen.insert(name, i).is_some() {
                 return Err(err(
                     Some(name),
@@ -199,7 +220,7 @@ impl Columns {
                     Some(name),
                     format!(
                         "required column is missing (header has: {})",
-                        header.iter().collect::<Vec<_>>().join(",")
+                        names.join(",")
                     ),
                 )
             })
@@ -224,6 +245,329 @@ impl Columns {
             condition: seen.get("condition").copied(),
         })
     }
+
+    /// Reads one sample through `field`, which gives column `i`'s value as text, number or
+    /// flag (and says what is wrong with it).
+    fn sample<'a>(&self, field: &impl Fields<'a>) -> Result<Sample<'a>, (&'static str, String)> {
+        let n = |i: usize, name: &'static str| field.number(i).map_err(|m| (name, m));
+        let flight = field.id(self.flight).map_err(|m| ("flight", m))?;
+        if flight.is_empty() {
+            return Err(("flight", "flight identifier is empty".into()));
+        }
+        Ok(Sample {
+            flight,
+            t: n(self.t, "t")?,
+            pos: [
+                n(self.pos[0], "x")?,
+                n(self.pos[1], "y")?,
+                n(self.pos[2], "z")?,
+            ],
+            vel: match self.vel {
+                Some([a, b, c]) => Some([n(a, "vx")?, n(b, "vy")?, n(c, "vz")?]),
+                None => None,
+            },
+            phase: match self.phase {
+                Some(i) => {
+                    let text = field.text(i).map_err(|m| ("phase", m))?;
+                    Some(parse_phase(text).ok_or_else(|| {
+                        (
+                            "phase",
+                            format!("`{text}` is not a phase (expected wait, exploit or explore)"),
+                        )
+                    })?)
+                }
+                None => None,
+            },
+            odor: match self.odor {
+                Some(i) => Some(field.flag(i).map_err(|m| ("odor", m))?),
+                None => None,
+            },
+            condition: match self.condition {
+                Some(i) => Some(
+                    field
+                        .text(i)
+                        .and_then(|t| t.parse::<Condition>().map_err(|e| e.to_string()))
+                        .map_err(|m| ("condition", m))?,
+                ),
+                None => None,
+            },
+        })
+    }
+}
+
+/// The values of one row, by column position, in whatever form the file stores them.
+trait Fields<'a> {
+    /// Column `i` as text.
+    fn text(&self, i: usize) -> Result<&'a str, String>;
+    /// Column `i` as an identifier: text, or an integer printed.
+    fn id(&self, i: usize) -> Result<Cow<'a, str>, String>;
+    /// Column `i` as a finite number.
+    fn number(&self, i: usize) -> Result<f64, String>;
+    /// Column `i` as a flag.
+    fn flag(&self, i: usize) -> Result<bool, String>;
+}
+
+impl<'a> Fields<'a> for &'a csv::StringRecord {
+    fn text(&self, i: usize) -> Result<&'a str, String> {
+        let record: &'a csv::StringRecord = self;
+        record.get(i).ok_or_else(|| "value is missing".into())
+    }
+    fn id(&self, i: usize) -> Result<Cow<'a, str>, String> {
+        self.text(i).map(Cow::Borrowed)
+    }
+    fn number(&self, i: usize) -> Result<f64, String> {
+        let text = self.text(i)?;
+        match text.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            Ok(_) => Err(format!("`{text}` is not finite")),
+            Err(_) => Err(format!("`{text}` is not a number")),
+        }
+    }
+    fn flag(&self, i: usize) -> Result<bool, String> {
+        match self.text(i)? {
+            "0" | "false" => Ok(false),
+            "1" | "true" => Ok(true),
+            other => Err(format!("`{other}` is not 0 or 1")),
+        }
+    }
+}
+
+/// Row `row` of a record batch.
+struct BatchRow<'a> {
+    batch: &'a arrow_array::RecordBatch,
+    row: usize,
+}
+
+impl<'a> BatchRow<'a> {
+    fn cell(&self, i: usize) -> Result<Cell<'a>, String> {
+        match cell(self.batch.column(i).as_ref(), self.row) {
+            Ok(Cell::Null) => Err("value is missing (null)".into()),
+            Ok(c) => Ok(c),
+            Err(t) => Err(format!("has type {t}, which a tracks file cannot hold")),
+        }
+    }
+}
+
+impl<'a> Fields<'a> for BatchRow<'a> {
+    fn text(&self, i: usize) -> Result<&'a str, String> {
+        match self.cell(i)? {
+            Cell::Text(s) => Ok(s),
+            other => Err(format!("{other:?} is not text")),
+        }
+    }
+    fn id(&self, i: usize) -> Result<Cow<'a, str>, String> {
+        match self.cell(i)? {
+            Cell::Text(s) => Ok(Cow::Borrowed(s)),
+            Cell::Int(n) => Ok(Cow::Owned(n.to_string())),
+            other => Err(format!("{other:?} is not an identifier (text or integer)")),
+        }
+    }
+    fn number(&self, i: usize) -> Result<f64, String> {
+        let v = match self.cell(i)? {
+            Cell::Float(v) => v,
+            Cell::Int(n) => n as f64,
+            other => return Err(format!("{other:?} is not a number")),
+        };
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(format!("`{v}` is not finite"))
+        }
+    }
+    fn flag(&self, i: usize) -> Result<bool, String> {
+        match self.cell(i)? {
+            Cell::Bool(b) => Ok(b),
+            Cell::Int(0) => Ok(false),
+            Cell::Int(1) => Ok(true),
+            other => Err(format!("{other:?} is not a flag (bool, 0 or 1)")),
+        }
+    }
+}
+
+/// Where in a file a problem is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Where {
+    /// The file as a whole.
+    File,
+    /// A 1-based line of a text file.
+    Line(u64),
+    /// A 1-based row of a Parquet file.
+    Row(u64),
+}
+
+impl TrackError {
+    /// A problem at `place`, in `column` if one is concerned.
+    pub fn new(origin: &str, place: Where, column: Option<&str>, message: String) -> Self {
+        let (line, row) = match place {
+            Where::File => (None, None),
+            Where::Line(l) => (Some(l), None),
+            Where::Row(r) => (None, Some(r)),
+        };
+        Self {
+            origin: origin.to_string(),
+            line,
+            row,
+            column: column.map(str::to_string),
+            message,
+        }
+    }
+}
+
+/// One sample as read from any format, before it is checked against its flight.
+#[derive(Clone, Debug)]
+pub struct Sample<'a> {
+    /// Flight identifier (borrowed from a text cell, or an integer cell printed).
+    pub flight: Cow<'a, str>,
+    /// Time, s.
+    pub t: f64,
+    /// Position, m.
+    pub pos: [f64; 3],
+    /// Velocity, m/s, if the file has it.
+    pub vel: Option<[f64; 3]>,
+    /// Phase, if the file has it.
+    pub phase: Option<Phase>,
+    /// Odor detection, if the file has it.
+    pub odor: Option<bool>,
+    /// Condition, if the file has it.
+    pub condition: Option<Condition>,
+}
+
+/// Groups samples into tracks and checks them: time strictly increasing within a flight, no
+/// gap beyond the limit, one condition per flight, enough samples per flight. The one place
+/// these rules live, whatever the file format.
+pub struct TracksBuilder {
+    origin: String,
+    options: ReadOptions,
+    has: (bool, bool, bool),
+    tracks: Vec<Track>,
+    index_of: HashMap<String, usize>,
+    /// Where each flight's first sample was, for error messages.
+    first: Vec<Where>,
+}
+
+impl TracksBuilder {
+    /// A builder for a file (named `origin`) that has velocity, phase and odor columns or not.
+    pub fn new(origin: &str, options: ReadOptions, vel: bool, phase: bool, odor: bool) -> Self {
+        Self {
+            origin: origin.to_string(),
+            options,
+            has: (vel, phase, odor),
+            tracks: Vec::new(),
+            index_of: HashMap::new(),
+            first: Vec::new(),
+        }
+    }
+
+    /// Adds the sample found at `place`.
+    pub fn push(&mut self, place: Where, s: Sample<'_>) -> Result<(), TrackError> {
+        let err = |column: &str, message: String| {
+            TrackError::new(&self.origin, place, Some(column), message)
+        };
+        let idx = match self.index_of.get(s.flight.as_ref()) {
+            Some(&idx) => idx,
+            None => {
+                let idx = self.tracks.len();
+                self.index_of.insert(s.flight.to_string(), idx);
+                self.first.push(place);
+                let (vel, phase, odor) = self.has;
+                self.tracks.push(Track {
+                    flight: s.flight.to_string(),
+                    condition: s.condition,
+                    t: Vec::new(),
+                    pos: Vec::new(),
+                    vel: vel.then(Vec::new),
+                    phase: phase.then(Vec::new),
+                    odor: odor.then(Vec::new),
+                });
+                idx
+            }
+        };
+        let track = &self.tracks[idx];
+        if track.condition != s.condition {
+            return Err(err(
+                "condition",
+                format!(
+                    "flight `{}` changes condition (it started {} with another)",
+                    s.flight,
+                    describe(self.first[idx])
+                ),
+            ));
+        }
+        if let Some(&prev) = track.t.last() {
+            let t = s.t;
+            if t <= prev {
+                return Err(err(
+                    "t",
+                    format!(
+                        "time {t} does not increase within flight `{}` (previous sample at {prev})",
+                        s.flight
+                    ),
+                ));
+            }
+            if let Some(max_gap) = self.options.max_gap_s
+                && t - prev > max_gap
+            {
+                return Err(err(
+                    "t",
+                    format!(
+                        "gap of {:.4} s in flight `{}` exceeds the allowed {max_gap} s",
+                        t - prev,
+                        s.flight
+                    ),
+                ));
+            }
+        }
+        let track = &mut self.tracks[idx];
+        track.t.push(s.t);
+        track.pos.push(s.pos);
+        if let (Some(v), Some(vs)) = (s.vel, track.vel.as_mut()) {
+            vs.push(v);
+        }
+        if let (Some(p), Some(ps)) = (s.phase, track.phase.as_mut()) {
+            ps.push(p);
+        }
+        if let (Some(o), Some(os)) = (s.odor, track.odor.as_mut()) {
+            os.push(o);
+        }
+        Ok(())
+    }
+
+    /// The tracks, once every flight has enough samples; no samples at all is an error at
+    /// `header` (where the rows were expected).
+    pub fn finish(self, header: Where) -> Result<Vec<Track>, TrackError> {
+        if self.tracks.is_empty() {
+            return Err(TrackError::new(
+                &self.origin,
+                header,
+                None,
+                "no samples: the file has a header but no rows".into(),
+            ));
+        }
+        for (track, &place) in self.tracks.iter().zip(&self.first) {
+            if track.len() < self.options.min_samples {
+                return Err(TrackError::new(
+                    &self.origin,
+                    place,
+                    Some("flight"),
+                    format!(
+                        "flight `{}` has {} samples; at least {} are needed",
+                        track.flight,
+                        track.len(),
+                        self.options.min_samples
+                    ),
+                ));
+            }
+        }
+        Ok(self.tracks)
+    }
+}
+
+fn describe(place: Where) -> String {
+    match place {
+        Where::File => "in the file".into(),
+        Where::Line(l) => format!("on line {l}"),
+        Where::Row(r) => format!("at row {r}"),
+    }
 }
 
 /// A CSV file in the dialect of tracks and labels files, with its header read.
@@ -244,11 +588,13 @@ pub fn open_csv<R: Read>(input: R, origin: &str) -> Result<CsvInput<R>, TrackErr
         .from_reader(input);
     let header = reader
         .headers()
-        .map_err(|e| TrackError {
-            origin: origin.to_string(),
-            line: Some(1),
-            column: None,
-            message: format!("cannot read the header: {e}"),
+        .map_err(|e| {
+            TrackError::new(
+                origin,
+                Where::Line(1),
+                None,
+                format!("cannot read the header: {e}"),
+            )
         })?
         .clone();
     // The reader now stands at the line after the header; the header record's own position
@@ -267,239 +613,353 @@ pub fn parse_tracks_csv(
     origin: &str,
     options: ReadOptions,
 ) -> Result<Vec<Track>, TrackError> {
-    let err = |line: Option<u64>, column: Option<&str>, message: String| TrackError {
-        origin: origin.to_string(),
-        line,
-        column: column.map(str::to_string),
-        message,
-    };
     let CsvInput {
         mut reader,
         header,
         header_line,
     } = open_csv(input, origin)?;
-    let cols = Columns::from_header(&header, &|c, m| err(Some(header_line), c, m))?;
-
-    let mut tracks: Vec<Track> = Vec::new();
-    let mut index_of: HashMap<String, usize> = HashMap::new();
-    // Line of each flight's first and latest sample, for error messages.
-    let mut first_line: Vec<u64> = Vec::new();
+    let names: Vec<&str> = header.iter().collect();
+    let cols = Columns::from_names(&names, &|c, m| {
+        TrackError::new(origin, Where::Line(header_line), c, m)
+    })?;
+    let mut builder = TracksBuilder::new(
+        origin,
+        options,
+        cols.vel.is_some(),
+        cols.phase.is_some(),
+        cols.odor.is_some(),
+    );
     let mut record = csv::StringRecord::new();
     loop {
         let more = reader.read_record(&mut record).map_err(|e| {
-            let line = e.position().map(|p| p.line());
-            err(line, None, format!("malformed CSV: {e}"))
+            let place = e.position().map_or(Where::File, |p| Where::Line(p.line()));
+            TrackError::new(origin, place, None, format!("malformed CSV: {e}"))
         })?;
         if !more {
             break;
         }
-        let line = record.position().map_or(0, |p| p.line());
-        let field = |i: usize, name: &str| -> Result<&str, TrackError> {
-            record
-                .get(i)
-                .ok_or_else(|| err(Some(line), Some(name), "value is missing".into()))
-        };
-        let number = |i: usize, name: &str| -> Result<f64, TrackError> {
-            let text = field(i, name)?;
-            let v: f64 = text
-                .parse()
-                .map_err(|_| err(Some(line), Some(name), format!("`{text}` is not a number")))?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(err(
-                    Some(line),
-                    Some(name),
-                    format!("`{text}` is not finite"),
-                ))
-            }
-        };
-
-        let flight = field(cols.flight, "flight")?;
-        if flight.is_empty() {
-            return Err(err(
-                Some(line),
-                Some("flight"),
-                "flight identifier is empty".into(),
-            ));
-        }
-        let t = number(cols.t, "t")?;
-        let pos = [
-            number(cols.pos[0], "x")?,
-            number(cols.pos[1], "y")?,
-            number(cols.pos[2], "z")?,
-        ];
-        let vel = match cols.vel {
-            Some([a, b, c]) => Some([number(a, "vx")?, number(b, "vy")?, number(c, "vz")?]),
-            None => None,
-        };
-        let phase = match cols.phase {
-            Some(i) => {
-                let text = field(i, "phase")?;
-                Some(parse_phase(text).ok_or_else(|| {
-                    err(
-                        Some(line),
-                        Some("phase"),
-                        format!("`{text}` is not a phase (expected wait, exploit or explore)"),
-                    )
-                })?)
-            }
-            None => None,
-        };
-        let odor = match cols.odor {
-            Some(i) => Some(match field(i, "odor")? {
-                "0" | "false" => false,
-                "1" | "true" => true,
-                other => {
-                    return Err(err(
-                        Some(line),
-                        Some("odor"),
-                        format!("`{other}` is not 0 or 1"),
-                    ));
-                }
-            }),
-            None => None,
-        };
-        let condition = match cols.condition {
-            Some(i) => Some(
-                field(i, "condition")?
-                    .parse::<Condition>()
-                    .map_err(|m| err(Some(line), Some("condition"), m.to_string()))?,
-            ),
-            None => None,
-        };
-
-        let idx = match index_of.get(flight) {
-            Some(&idx) => idx,
-            None => {
-                let idx = tracks.len();
-                index_of.insert(flight.to_string(), idx);
-                first_line.push(line);
-                tracks.push(Track {
-                    flight: flight.to_string(),
-                    condition,
-                    t: Vec::new(),
-                    pos: Vec::new(),
-                    vel: cols.vel.map(|_| Vec::new()),
-                    phase: cols.phase.map(|_| Vec::new()),
-                    odor: cols.odor.map(|_| Vec::new()),
-                });
-                idx
-            }
-        };
-        let track = &mut tracks[idx];
-        if track.condition != condition {
-            return Err(err(
-                Some(line),
-                Some("condition"),
-                format!(
-                    "flight `{flight}` changes condition (it started on line {} with another)",
-                    first_line[idx]
-                ),
-            ));
-        }
-        if let Some(&prev) = track.t.last() {
-            if t <= prev {
-                return Err(err(
-                    Some(line),
-                    Some("t"),
-                    format!(
-                        "time {t} does not increase within flight `{flight}` (previous sample at {prev})"
-                    ),
-                ));
-            }
-            if let Some(max_gap) = options.max_gap_s
-                && t - prev > max_gap
-            {
-                return Err(err(
-                    Some(line),
-                    Some("t"),
-                    format!(
-                        "gap of {:.4} s in flight `{flight}` exceeds the allowed {max_gap} s",
-                        t - prev
-                    ),
-                ));
-            }
-        }
-        track.t.push(t);
-        track.pos.push(pos);
-        if let (Some(v), Some(vs)) = (vel, track.vel.as_mut()) {
-            vs.push(v);
-        }
-        if let (Some(p), Some(ps)) = (phase, track.phase.as_mut()) {
-            ps.push(p);
-        }
-        if let (Some(o), Some(os)) = (odor, track.odor.as_mut()) {
-            os.push(o);
-        }
+        let place = Where::Line(record.position().map_or(0, |p| p.line()));
+        let sample = cols
+            .sample(&&record)
+            .map_err(|(c, m)| TrackError::new(origin, place, Some(c), m))?;
+        builder.push(place, sample)?;
     }
-    if tracks.is_empty() {
-        return Err(err(
-            Some(header_line),
-            None,
-            "no samples: the file has a header but no rows".into(),
-        ));
-    }
-    for (track, &line) in tracks.iter().zip(&first_line) {
-        if track.len() < options.min_samples {
-            return Err(err(
-                Some(line),
-                Some("flight"),
-                format!(
-                    "flight `{}` has {} samples; at least {} are needed",
-                    track.flight,
-                    track.len(),
-                    options.min_samples
-                ),
-            ));
-        }
-    }
-    Ok(tracks)
+    builder.finish(Where::Line(header_line))
 }
 
-/// Writes tracks as CSV: `flight,t,x,y,z`, then `vx,vy,vz`, `phase`, `odor` and `condition`
-/// when every track has them. Positions to 10 µm, velocities to 0.1 mm/s, time to 0.1 ms.
-pub fn write_tracks_csv(w: &mut dyn Write, tracks: &[Track]) -> io::Result<()> {
-    let all = |f: &dyn Fn(&Track) -> bool| !tracks.is_empty() && tracks.iter().all(f);
-    let has_vel = all(&|t| t.vel.is_some());
-    let has_phase = all(&|t| t.phase.is_some());
-    let has_odor = all(&|t| t.odor.is_some());
-    let has_condition = all(&|t| t.condition.is_some());
-    write!(w, "flight,t,x,y,z")?;
-    if has_vel {
-        write!(w, ",vx,vy,vz")?;
-    }
-    if has_phase {
-        write!(w, ",phase")?;
-    }
-    if has_odor {
-        write!(w, ",odor")?;
-    }
-    if has_condition {
-        write!(w, ",condition")?;
-    }
-    writeln!(w)?;
-    for track in tracks {
-        for i in 0..track.len() {
-            let [x, y, z] = track.pos[i];
-            write!(w, "{},{:.4},{x:.5},{y:.5},{z:.5}", track.flight, track.t[i])?;
-            if let (true, Some(v)) = (has_vel, &track.vel) {
-                let [vx, vy, vz] = v[i];
-                write!(w, ",{vx:.4},{vy:.4},{vz:.4}")?;
-            }
-            if let (true, Some(p)) = (has_phase, &track.phase) {
-                write!(w, ",{}", phase_name(p[i]))?;
-            }
-            if let (true, Some(o)) = (has_odor, &track.odor) {
-                write!(w, ",{}", u8::from(o[i]))?;
-            }
-            if let (true, Some(c)) = (has_condition, track.condition) {
-                write!(w, ",{c}")?;
-            }
-            writeln!(w)?;
+/// Reads and validates a tracks Parquet file: the columns of the CSV format by name, numbers
+/// as any integer or float type, text as strings or dictionaries, `odor` as bool (or 0/1).
+/// Errors name the file, the 1-based row and the column.
+pub fn read_tracks_parquet(path: &Path, options: ReadOptions) -> Result<Vec<Track>, TrackError> {
+    let origin = path.display().to_string();
+    let reader = open_parquet(path)?;
+    let schema = reader.schema();
+    let names: Vec<&str> = schema.fields().iter().map(|f| f.name().as_str()).collect();
+    let cols = Columns::from_names(&names, &|c, m| TrackError::new(&origin, Where::File, c, m))?;
+    let mut builder = TracksBuilder::new(
+        &origin,
+        options,
+        cols.vel.is_some(),
+        cols.phase.is_some(),
+        cols.odor.is_some(),
+    );
+    for_each_batch_row(reader, &origin, &mut |place, fields| {
+        let sample = cols
+            .sample(fields)
+            .map_err(|(c, m)| TrackError::new(&origin, place, Some(c), m))?;
+        builder.push(place, sample)
+    })?;
+    builder.finish(Where::File)
+}
+
+/// Opens a Parquet file for reading in batches.
+fn open_parquet(
+    path: &Path,
+) -> Result<parquet::arrow::arrow_reader::ParquetRecordBatchReader, TrackError> {
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    let whole = |m: String| TrackError::new(&path.display().to_string(), Where::File, None, m);
+    let file = std::fs::File::open(path).map_err(|e| whole(format!("cannot open: {e}")))?;
+    ParquetRecordBatchReaderBuilder::try_new(file)
+        .and_then(|b| b.with_batch_size(1 << 14).build())
+        .map_err(|e| whole(format!("not a readable Parquet file: {e}")))
+}
+
+/// Calls `f` with every row of `reader`, and where it is (the 1-based row).
+fn for_each_batch_row(
+    reader: parquet::arrow::arrow_reader::ParquetRecordBatchReader,
+    origin: &str,
+    f: &mut dyn FnMut(Where, &BatchRow<'_>) -> Result<(), TrackError>,
+) -> Result<(), TrackError> {
+    let mut first_row = 1u64;
+    for batch in reader {
+        let batch = batch.map_err(|e| {
+            TrackError::new(
+                origin,
+                Where::File,
+                None,
+                format!("cannot read row {first_row} on: {e}"),
+            )
+        })?;
+        for row in 0..batch.num_rows() {
+            f(
+                Where::Row(first_row + row as u64),
+                &BatchRow { batch: &batch, row },
+            )?;
         }
+        first_row += batch.num_rows() as u64;
     }
     Ok(())
+}
+
+/// Calls `f` with every row of the Parquet file at `path`, giving the values of `columns` (by
+/// their position in `columns`); a missing column is an error naming it.
+pub(crate) fn for_each_parquet_row(
+    path: &Path,
+    columns: &[&str],
+    f: &mut dyn FnMut(Where, &ParquetRow<'_, '_>) -> Result<(), TrackError>,
+) -> Result<(), TrackError> {
+    let origin = path.display().to_string();
+    let reader = open_parquet(path)?;
+    let schema = reader.schema();
+    let names: Vec<&str> = schema.fields().iter().map(|g| g.name().as_str()).collect();
+    let index: Vec<usize> = columns
+        .iter()
+        .map(|&c| {
+            names.iter().position(|&n| n == c).ok_or_else(|| {
+                TrackError::new(
+                    &origin,
+                    Where::File,
+                    Some(c),
+                    format!(
+                        "required column is missing (the file has: {})",
+                        names.join(",")
+                    ),
+                )
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    for_each_batch_row(reader, &origin, &mut |place, row| {
+        f(
+            place,
+            &ParquetRow {
+                row,
+                index: &index,
+                columns,
+                place,
+                origin: &origin,
+            },
+        )
+    })
+}
+
+/// One row of a Parquet file, its values looked up by the position of their column in the
+/// list the reader asked for; errors are located (file, row, column).
+pub(crate) struct ParquetRow<'r, 'a> {
+    row: &'r BatchRow<'a>,
+    index: &'r [usize],
+    columns: &'r [&'r str],
+    place: Where,
+    origin: &'r str,
+}
+
+impl<'a> ParquetRow<'_, 'a> {
+    fn located(&self, k: usize, m: String) -> TrackError {
+        TrackError::new(self.origin, self.place, Some(self.columns[k]), m)
+    }
+
+    /// Column `k` as an identifier.
+    pub(crate) fn id(&self, k: usize) -> Result<Cow<'a, str>, TrackError> {
+        self.row.id(self.index[k]).map_err(|m| self.located(k, m))
+    }
+
+    /// Column `k` as a finite number.
+    pub(crate) fn number(&self, k: usize) -> Result<f64, TrackError> {
+        self.row
+            .number(self.index[k])
+            .map_err(|m| self.located(k, m))
+    }
+
+    /// Column `k` as text.
+    pub(crate) fn text(&self, k: usize) -> Result<&'a str, TrackError> {
+        self.row.text(self.index[k]).map_err(|m| self.located(k, m))
+    }
+}
+
+/// The tracks table: one row per sample. Written by `simulate`, read by `segment`, `eer`, `fit`.
+pub static TRACKS: Schema = Schema {
+    name: "tracks",
+    doc: "One row per sample of a flight, flights in order and each in time order. `vx,vy,vz`, \
+          `phase`, `odor` and `condition` appear when every flight has them (simulated flights \
+          have all but `condition`, which `flights` and the scenario say).",
+    columns: &[
+        Column {
+            name: "flight",
+            kind: Kind::Id,
+            unit: "",
+            doc: "flight identifier (the flight's index for simulated flights)",
+        },
+        Column {
+            name: "t",
+            kind: Kind::Float(Digits::Shortest),
+            unit: "s",
+            doc: "time since release (tick × dt, exact)",
+        },
+        Column {
+            name: "x",
+            kind: Kind::Float(Digits::Fixed(6)),
+            unit: "m",
+            doc: "downwind position, source-centred frame",
+        },
+        Column {
+            name: "y",
+            kind: Kind::Float(Digits::Fixed(6)),
+            unit: "m",
+            doc: "crosswind position",
+        },
+        Column {
+            name: "z",
+            kind: Kind::Float(Digits::Fixed(6)),
+            unit: "m",
+            doc: "vertical position",
+        },
+        Column {
+            name: "vx",
+            kind: Kind::Float(Digits::Fixed(6)),
+            unit: "m/s",
+            doc: "velocity along x",
+        },
+        Column {
+            name: "vy",
+            kind: Kind::Float(Digits::Fixed(6)),
+            unit: "m/s",
+            doc: "velocity along y",
+        },
+        Column {
+            name: "vz",
+            kind: Kind::Float(Digits::Fixed(6)),
+            unit: "m/s",
+            doc: "velocity along z",
+        },
+        Column {
+            name: "phase",
+            kind: Kind::Category,
+            unit: "",
+            doc: "navigator phase: wait, exploit (surge) or explore (cast)",
+        },
+        Column {
+            name: "odor",
+            kind: Kind::Bool,
+            unit: "",
+            doc: "thresholded odor detection of that tick",
+        },
+        Column {
+            name: "condition",
+            kind: Kind::Category,
+            unit: "",
+            doc: "flow condition: undisturbed or disturbed",
+        },
+    ],
+};
+
+/// The names of the phases in files, in the order of their codes in [`tracks_table`].
+pub const PHASE_NAMES: &[&str] = &["wait", "exploit", "explore"];
+
+fn phase_code(phase: Phase) -> u8 {
+    match phase {
+        Phase::Wait => 0,
+        Phase::Exploit => 1,
+        Phase::Explore => 2,
+    }
+}
+
+/// The tracks as a [`TRACKS`] table: the optional columns that every track has.
+pub fn tracks_table<'a>(tracks: impl Iterator<Item = &'a Track> + Clone) -> Table {
+    let mut any = false;
+    let (mut vel, mut phase, mut odor, mut condition) = (true, true, true, true);
+    for t in tracks.clone() {
+        any = true;
+        vel &= t.vel.is_some();
+        phase &= t.phase.is_some();
+        odor &= t.odor.is_some();
+        condition &= t.condition.is_some();
+    }
+    let rows: usize = tracks.clone().map(Track::len).sum();
+    let ids = flight_ids(tracks.clone(), rows);
+    let per_sample = |f: &dyn Fn(&Track, usize) -> f64| -> Values {
+        let mut v = Vec::with_capacity(rows);
+        for t in tracks.clone() {
+            v.extend((0..t.len()).map(|i| Some(f(t, i))));
+        }
+        Values::Float(v)
+    };
+    let mut table = Table::new(&TRACKS)
+        .with("flight", ids)
+        .with("t", per_sample(&|t, i| t.t[i]))
+        .with("x", per_sample(&|t, i| t.pos[i][0]))
+        .with("y", per_sample(&|t, i| t.pos[i][1]))
+        .with("z", per_sample(&|t, i| t.pos[i][2]));
+    let (vel, phase, odor, condition) = (any && vel, any && phase, any && odor, any && condition);
+    if vel {
+        let v = |t: &Track, i: usize, k: usize| t.vel.as_ref().map_or(0.0, |v| v[i][k]);
+        table = table
+            .with("vx", per_sample(&|t, i| v(t, i, 0)))
+            .with("vy", per_sample(&|t, i| v(t, i, 1)))
+            .with("vz", per_sample(&|t, i| v(t, i, 2)));
+    }
+    if phase {
+        let mut codes = Vec::with_capacity(rows);
+        for t in tracks.clone() {
+            codes.extend(t.phase.iter().flatten().map(|&p| phase_code(p)));
+        }
+        table = table.with(
+            "phase",
+            Values::Category {
+                codes,
+                levels: PHASE_NAMES,
+            },
+        );
+    }
+    if odor {
+        let mut flags = Vec::with_capacity(rows);
+        for t in tracks.clone() {
+            flags.extend(t.odor.iter().flatten().copied());
+        }
+        table = table.with("odor", Values::Bool(flags));
+    }
+    if condition {
+        let each_sample = tracks.clone().flat_map(|t| {
+            std::iter::repeat_n(t.condition.unwrap_or(Condition::Undisturbed), t.len())
+        });
+        table = table.with("condition", condition_values(each_sample));
+    }
+    table
+}
+
+/// Each sample's flight identifier: integers when every flight's is one.
+fn flight_ids<'a>(tracks: impl Iterator<Item = &'a Track> + Clone, rows: usize) -> Values {
+    if tracks.clone().all(|t| integer_id(&t.flight).is_some()) {
+        let mut v = Vec::with_capacity(rows);
+        for t in tracks {
+            let id = integer_id(&t.flight).unwrap_or_default();
+            v.extend(std::iter::repeat_n(id, t.len()));
+        }
+        Values::Int(v)
+    } else {
+        let mut v = Vec::with_capacity(rows);
+        for t in tracks {
+            v.extend(std::iter::repeat_n(Some(t.flight.clone()), t.len()));
+        }
+        Values::Text(v)
+    }
+}
+
+/// Writes tracks as one [`TRACKS`] table in `format`.
+pub fn write_tracks(
+    format: Format,
+    w: &mut (dyn Write + Send),
+    tracks: &[Track],
+) -> io::Result<()> {
+    tracks_table(tracks.iter()).write(format, w)
 }
 
 #[cfg(test)]
@@ -550,7 +1010,7 @@ mod tests {
             odor: Some(vec![false, true, false, false, true]),
         };
         let mut out = Vec::new();
-        write_tracks_csv(&mut out, std::slice::from_ref(&track)).unwrap();
+        write_tracks(Format::Csv, &mut out, std::slice::from_ref(&track)).unwrap();
         let text = String::from_utf8(out).unwrap();
         assert!(text.starts_with("flight,t,x,y,z,vx,vy,vz,phase,odor,condition\n"));
         assert_eq!(parse(&text).unwrap(), vec![track]);

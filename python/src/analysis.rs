@@ -7,18 +7,18 @@ use crate::errors::{detached, value_error};
 use crate::scenario::Scenario;
 use mothnav_harness::condition::Condition;
 use mothnav_harness::eer::{self, EerConfig};
-use mothnav_harness::fit::tables::{Report, write_fit_csv};
+use mothnav_harness::fit::tables::{Report, TABLE1, TABLE2, fit_table};
 use mothnav_harness::fit::{FitOptions, fit_flights};
 use mothnav_harness::labels;
 use mothnav_harness::segment::batch::{
-    FlightError, segment_tracks, summary_json, write_labels_csv,
+    FlightError, flight_labels_table, segment_tracks, summary_json,
 };
 use mothnav_harness::segment::select::Rule;
 use mothnav_harness::segment::{SegmentConfig, Solver, online};
+use mothnav_harness::table::{Format, Table};
 use mothnav_harness::tracks::{ReadOptions, Track, parse_tracks_csv};
 use mothnav_navigator::DetectorConfig;
 use pyo3::prelude::*;
-use std::io;
 
 /// Parses and validates tracks CSV; errors name `origin`, the line and the column.
 fn read_tracks(csv: &[u8], origin: &str, options: ReadOptions) -> PyResult<Vec<Track>> {
@@ -26,9 +26,9 @@ fn read_tracks(csv: &[u8], origin: &str, options: ReadOptions) -> PyResult<Vec<T
 }
 
 /// The bytes a CSV writer produces.
-fn csv_bytes(write: impl FnOnce(&mut dyn io::Write) -> io::Result<()>) -> PyResult<Vec<u8>> {
+fn csv_bytes(table: &Table) -> PyResult<Vec<u8>> {
     let mut out = Vec::new();
-    write(&mut out).map_err(value_error)?;
+    table.write(Format::Csv, &mut out).map_err(value_error)?;
     Ok(out)
 }
 
@@ -77,7 +77,7 @@ pub fn segment(
             None => online::segment_tracks(&tracks, &cfg, &DetectorConfig::default(), rule)
                 .map_err(in_origin)?,
         };
-        let csv = csv_bytes(|w| write_labels_csv(w, &tracks, &labels))?;
+        let csv = csv_bytes(&flight_labels_table(&tracks, &labels))?;
         Ok((csv, summary.to_string()))
     })
 }
@@ -135,8 +135,8 @@ pub fn eer_curve(
     detached(py, || {
         let analysis = eer::analyse(&flights, &cfg);
         Ok((
-            csv_bytes(|w| eer::write_curve_csv(w, &analysis))?,
-            csv_bytes(|w| eer::write_flights_csv(w, &analysis.flights))?,
+            csv_bytes(&eer::curve_table(&analysis))?,
+            csv_bytes(&eer::flights_table(&analysis.flights))?,
         ))
     })
 }
@@ -180,20 +180,20 @@ pub fn fit(
         let fits = fit_flights(&measured, &scenario, &options, &()).map_err(value_error)?;
         let report = Report::new(&fits, &measured, scenario.dt);
         Ok(vec![
-            ("fit", csv_bytes(|w| write_fit_csv(w, &fits))?),
+            ("fit", csv_bytes(&fit_table(&fits))?),
             (
                 "table1",
-                csv_bytes(|w| Report::write_table_csv(w, &report.table1))?,
+                csv_bytes(&Report::config_table(&TABLE1, &report.table1))?,
             ),
             (
                 "table2",
-                csv_bytes(|w| Report::write_table_csv(w, &report.table2))?,
+                csv_bytes(&Report::config_table(&TABLE2, &report.table2))?,
             ),
             (
                 "anderson_darling",
-                csv_bytes(|w| report.write_anderson_darling_csv(w))?,
+                csv_bytes(&report.anderson_darling_table())?,
             ),
-            ("pca", csv_bytes(|w| report.write_pca_csv(w))?),
+            ("pca", csv_bytes(&report.pca_table())?),
         ])
     })
 }

@@ -34,7 +34,6 @@ def golden() -> Path:
 
 
 def read_cli_csv(path: Path):
-    """A CSV file the CLI wrote, as a pyarrow table (any leading `#` comment lines skipped)."""
-    lines = path.read_bytes().splitlines()
-    skip = next((i for i, line in enumerate(lines) if not line.startswith(b"#")), len(lines))
-    return pacsv.read_csv(path, pacsv.ReadOptions(skip_rows=skip))
+    """A CSV file the CLI wrote, as a pyarrow table: plain CSV, the header on line 1."""
+    assert not path.read_bytes().startswith(b"#"), f"{path} starts with a comment line"
+    return pacsv.read_csv(path)

@@ -4,9 +4,10 @@ use crate::commands::flag_error;
 use crate::commands::simulate::{load_scenario, progress_bar};
 use anyhow::Context;
 use mothnav_harness::compete::{
-    CompeteOptions, DEFAULT_MEANDERS, compete, compete_markdown, write_compete_csv,
+    CompeteOptions, DEFAULT_MEANDERS, compete, compete_markdown, compete_table,
 };
 use mothnav_harness::output::Staged;
+use mothnav_harness::table::Format;
 use mothnav_navigator::Preset;
 use std::path::PathBuf;
 
@@ -25,7 +26,10 @@ pub struct CompeteArgs {
     /// Base scenario TOML file (its turbulence intensity and strategy are varied).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Output directory: compete.csv and compete.md.
+    /// Table format of compete: `csv` or `parquet`.
+    #[arg(long, default_value = "csv", value_parser = str::parse::<Format>)]
+    pub format: Format,
+    /// Output directory: compete.csv (or .parquet) and compete.md.
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -52,7 +56,7 @@ pub fn run(args: CompeteArgs) -> anyhow::Result<()> {
     let bar = progress_bar(total, "flights");
     let rows = compete(&base, &options, &bar)?;
     drop(bar);
-    stage.write_with("compete.csv", |w| write_compete_csv(w, &rows))?;
+    stage.write_table(args.format, "compete", &compete_table(&rows))?;
     let markdown = compete_markdown(&rows, options.seed);
     stage.write_bytes("compete.md", markdown.as_bytes())?;
     stage

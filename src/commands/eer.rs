@@ -8,7 +8,8 @@ use mothnav_harness::figures;
 use mothnav_harness::labels;
 use mothnav_harness::output::Staged;
 use mothnav_harness::study_report;
-use mothnav_harness::tracks::read_tracks_csv;
+use mothnav_harness::table::Format;
+use mothnav_harness::tracks::read_tracks;
 use std::path::PathBuf;
 
 /// The flag of each EER setting.
@@ -39,7 +40,10 @@ pub struct EerArgs {
     /// Distance below which a sample is near the source, m.
     #[arg(long, default_value_t = EerConfig::default().near_m)]
     pub near: f64,
-    /// Output directory: eer.csv, flight_eer.csv, eer.md, figures/.
+    /// Table format of eer and flight_eer: `csv` or `parquet`.
+    #[arg(long, default_value = "csv", value_parser = str::parse::<Format>)]
+    pub format: Format,
+    /// Output directory: eer.csv, flight_eer.csv (or .parquet), eer.md, figures/.
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -55,11 +59,9 @@ pub fn run(args: EerArgs) -> anyhow::Result<()> {
     cfg.validate().map_err(|e| flag_error(e, EER_FLAGS))?;
     let flights = match &args.tracks {
         Some(tracks_path) => {
-            let tracks = read_tracks_csv(tracks_path)?;
+            let tracks = read_tracks(tracks_path)?;
             let origin = args.labels.display().to_string();
-            let file = std::fs::File::open(&args.labels)
-                .with_context(|| format!("cannot open {origin}"))?;
-            let labels = labels::parse_labels_csv(file, &origin)?;
+            let labels = labels::read_labels(&args.labels)?;
             labels::join_labels(
                 &tracks,
                 &tracks_path.display().to_string(),
@@ -69,7 +71,7 @@ pub fn run(args: EerArgs) -> anyhow::Result<()> {
             )?
         }
         None => {
-            let tracks = read_tracks_csv(&args.labels)?;
+            let tracks = read_tracks(&args.labels)?;
             labels::from_phased_tracks(&tracks, &args.labels.display().to_string(), args.condition)?
         }
     };
@@ -79,10 +81,12 @@ pub fn run(args: EerArgs) -> anyhow::Result<()> {
     let analysis = eer::analyse(&flights, &cfg);
 
     let mut stage = Staged::new(&args.out)?;
-    stage.write_with("eer.csv", |w| eer::write_curve_csv(w, &analysis))?;
-    stage.write_with("flight_eer.csv", |w| {
-        eer::write_flights_csv(w, &analysis.flights)
-    })?;
+    stage.write_table(args.format, "eer", &eer::curve_table(&analysis))?;
+    stage.write_table(
+        args.format,
+        "flight_eer",
+        &eer::flights_table(&analysis.flights),
+    )?;
     let claims = [
         study_report::claim_eer_falls_near_source(&analysis),
         study_report::claim_disturbance_raises_near_eer(&analysis),
@@ -118,6 +122,9 @@ pub fn run(args: EerArgs) -> anyhow::Result<()> {
             c.verdict.as_str().trim_matches('*')
         );
     }
-    println!("wrote {}", args.out.join("eer.csv").display());
+    println!(
+        "wrote {}",
+        args.out.join(args.format.file_name("eer")).display()
+    );
     Ok(())
 }

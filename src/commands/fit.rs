@@ -1,11 +1,12 @@
 //! `mothnav fit`: fit the simulator's configurations to measured flights (paper Table 1 and 2).
 
 use anyhow::{Context, bail};
-use mothnav_harness::fit::tables::{Report, write_fit_csv};
+use mothnav_harness::fit::tables::{Report, stage_fit_tables};
 use mothnav_harness::fit::transform::Affine;
 use mothnav_harness::fit::{FitOptions, fit_flights};
 use mothnav_harness::output::Staged;
-use mothnav_harness::tracks::{DEFAULT_MAX_GAP_S, ReadOptions, read_tracks_csv_with};
+use mothnav_harness::table::Format;
+use mothnav_harness::tracks::{DEFAULT_MAX_GAP_S, ReadOptions, read_tracks_with};
 use std::path::PathBuf;
 
 use super::flag_error;
@@ -14,7 +15,8 @@ use super::simulate::{load_scenario, progress_bar};
 /// Arguments of `mothnav fit`.
 #[derive(Debug, clap::Args)]
 pub struct FitArgs {
-    /// Measured tracks CSV: `flight,t,x,y,z` and optional `condition` (undisturbed|disturbed).
+    /// Measured tracks: CSV or Parquet (`flight,t,x,y,z`, optional `condition`
+    /// undisturbed|disturbed) or a Strand-Braid `.braidz` archive.
     pub measured: PathBuf,
     /// Simulated runs averaged into each mean route (the paper's 100).
     #[arg(long, default_value_t = 100)]
@@ -36,7 +38,10 @@ pub struct FitArgs {
     /// Largest allowed time step within a measured flight, s (a longer gap is an error).
     #[arg(long, default_value_t = DEFAULT_MAX_GAP_S)]
     pub max_gap: f64,
-    /// Output directory: fit.csv, table1/table2/anderson_darling/pca .md and .csv.
+    /// Table format of fit, table1, table2, anderson_darling and pca: `csv` or `parquet`.
+    #[arg(long, default_value = "csv", value_parser = str::parse::<Format>)]
+    pub format: Format,
+    /// Output directory: fit, table1/table2/anderson_darling/pca as .md and .csv (or .parquet).
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -61,7 +66,7 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
     read.validate().map_err(|e| flag_error(e, FIT_FLAGS))?;
     let scenario = load_scenario(args.config.as_deref())?;
     let transform = args.transform.as_deref().map(Affine::load).transpose()?;
-    let mut measured = read_tracks_csv_with(&args.measured, read)?;
+    let mut measured = read_tracks_with(&args.measured, read)?;
     if measured.is_empty() {
         bail!("{}: no flights", args.measured.display());
     }
@@ -74,20 +79,14 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
     let report = Report::new(&fits, &measured, scenario.dt);
 
     let mut stage = Staged::new(&args.out)?;
-    stage.write_with("fit.csv", |w| write_fit_csv(w, &fits))?;
+    stage_fit_tables(&mut stage, args.format, &fits, &report)?;
     stage.write_bytes("table1.md", report.table1_markdown().as_bytes())?;
-    stage.write_with("table1.csv", |w| Report::write_table_csv(w, &report.table1))?;
     stage.write_bytes("table2.md", report.table2_markdown().as_bytes())?;
-    stage.write_with("table2.csv", |w| Report::write_table_csv(w, &report.table2))?;
     stage.write_bytes(
         "anderson_darling.md",
         report.anderson_darling_markdown().as_bytes(),
     )?;
-    stage.write_with("anderson_darling.csv", |w| {
-        report.write_anderson_darling_csv(w)
-    })?;
     stage.write_bytes("pca.md", report.pca_markdown().as_bytes())?;
-    stage.write_with("pca.csv", |w| report.write_pca_csv(w))?;
     stage
         .commit()
         .with_context(|| format!("cannot write into {}", args.out.display()))?;

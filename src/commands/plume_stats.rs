@@ -6,6 +6,7 @@ use mothnav_harness::condition::Condition;
 use mothnav_harness::figures;
 use mothnav_harness::output::Staged;
 use mothnav_harness::plume_stats::{self, PlumeStats};
+use mothnav_harness::table::Format;
 use std::path::PathBuf;
 
 /// Arguments of `mothnav plume-stats`.
@@ -42,8 +43,9 @@ pub fn run(args: PlumeStatsArgs) -> anyhow::Result<()> {
     let stats = plume_stats::measure(&scenario, args.condition, args.seconds, args.seed, &bar)?;
     drop(bar);
     let all = std::slice::from_ref(&stats);
-    stage.write_with("plume_stats.csv", |w| plume_stats::write_stats_csv(w, all))?;
-    stage.write_with("plume_width.csv", |w| plume_stats::write_width_csv(w, all))?;
+    let csv = Format::Csv;
+    stage.write_table(csv, "plume_stats", &plume_stats::stats_table(all))?;
+    stage.write_table(csv, "plume_width", &plume_stats::width_table(all))?;
     for fig in figures::plume_stats_figures(&stats, scenario.dt)? {
         fig.stage(&mut stage, "figures")?;
     }

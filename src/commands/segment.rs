@@ -4,20 +4,22 @@ use super::{flag_error, flag_of};
 use anyhow::Context;
 use mothnav_harness::output::Staged;
 use mothnav_harness::segment::batch::{
-    FlightError, segment_tracks, summary_json, write_labels_csv,
+    FlightError, flight_labels_table, segment_tracks, summary_json,
 };
 use mothnav_harness::segment::genetic::GaParams;
 use mothnav_harness::segment::hmm::HmmParams;
 use mothnav_harness::segment::select::Rule;
 use mothnav_harness::segment::{SegmentConfig, Solver, online};
-use mothnav_harness::tracks::read_tracks_csv;
+use mothnav_harness::table::Format;
+use mothnav_harness::tracks::read_tracks;
 use mothnav_navigator::DetectorConfig;
 use std::path::PathBuf;
 
 /// Arguments of `mothnav segment`.
 #[derive(Debug, clap::Args)]
 pub struct SegmentArgs {
-    /// Tracks CSV (`flight,t,x,y,z`, optional `phase` ground truth; other columns ignored).
+    /// Tracks file: CSV or Parquet (`flight,t,x,y,z`, optional `phase` ground truth; other
+    /// columns ignored) or a Strand-Braid `.braidz` archive.
     pub tracks: PathBuf,
     /// Solver: `exact` (dynamic program, global optimum for every k), `ga` (the paper's GA) or
     /// `online` (the navigator's streaming detector, compared with `exact` and the truth).
@@ -55,7 +57,10 @@ pub struct SegmentArgs {
     /// HMM mean dwell time τ in one label, s (> 0).
     #[arg(long, default_value_t = HmmParams::default().dwell_s)]
     pub hmm_dwell: f64,
-    /// Output directory: labels.csv, summary.json.
+    /// Table format of labels: `csv` or `parquet`.
+    #[arg(long, default_value = "csv", value_parser = str::parse::<Format>)]
+    pub format: Format,
+    /// Output directory: labels.csv (or .parquet), summary.json.
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -116,7 +121,7 @@ const SEGMENT_FLAGS: &[(&str, &str)] = &[
 /// Runs `mothnav segment`.
 pub fn run(args: SegmentArgs) -> anyhow::Result<()> {
     let cfg = args.config()?;
-    let tracks = read_tracks_csv(&args.tracks)?;
+    let tracks = read_tracks(&args.tracks)?;
     let in_file = |e: FlightError| {
         let e = e.rename_key(flag_of(SEGMENT_FLAGS));
         anyhow::anyhow!("{}: {e}", args.tracks.display())
@@ -134,7 +139,11 @@ pub fn run(args: SegmentArgs) -> anyhow::Result<()> {
         }
     };
     let mut stage = Staged::new(&args.out)?;
-    stage.write_with("labels.csv", |w| write_labels_csv(w, &tracks, &labels))?;
+    stage.write_table(
+        args.format,
+        "labels",
+        &flight_labels_table(&tracks, &labels),
+    )?;
     let json = format!("{summary:#}\n");
     stage.write_bytes("summary.json", json.as_bytes())?;
     stage

@@ -6,11 +6,13 @@ use mothnav_harness::condition::Condition;
 use mothnav_harness::flight::Outcome;
 use mothnav_harness::output::Staged;
 use mothnav_harness::progress::Progress;
-use mothnav_harness::runner::{self, write_flights_csv};
+use mothnav_harness::runner::{self, Release, flights_table};
 use mothnav_harness::scenario::Scenario;
-use mothnav_harness::tracks::write_tracks_csv;
+use mothnav_harness::table::{Chunk, Format, TableWriter};
+use mothnav_harness::tracks::tracks_table;
 use mothnav_navigator::Preset;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
 
 /// Arguments of `mothnav simulate`.
 #[derive(Debug, clap::Args)]
@@ -18,7 +20,7 @@ pub struct SimulateArgs {
     /// Flow condition: `undisturbed` or `disturbed` (cylinder wake).
     #[arg(long, value_parser = str::parse::<Condition>)]
     pub condition: Condition,
-    /// Number of flights.
+    /// Number of flights (at most 10⁹; they stream to disk, so memory does not grow with it).
     #[arg(long, default_value_t = 100)]
     pub flights: usize,
     /// Seed of every random stream.
@@ -31,7 +33,10 @@ pub struct SimulateArgs {
     /// Scenario TOML file (defaults for anything it leaves out; see `mothnav defaults`).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Output directory: tracks.csv, flights.csv, scenario.toml.
+    /// Table format of tracks and flights: `csv` or `parquet`.
+    #[arg(long, default_value = "csv", value_parser = str::parse::<Format>)]
+    pub format: Format,
+    /// Output directory: tracks.csv, flights.csv (or .parquet), scenario.toml.
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -76,42 +81,76 @@ pub fn progress_bar(len: u64, what: &str) -> Bar {
     Bar(bar)
 }
 
-/// Runs `mothnav simulate`.
+/// Runs `mothnav simulate`: flights stream to `tracks` and `flights` in the staging directory
+/// as they finish; a signal or an error leaves DIR as it was.
 pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     if args.flights == 0 {
         bail!("--flights must be at least 1");
+    }
+    if args.flights > runner::MAX_FLIGHTS {
+        bail!(
+            "--flights {}: at most {} flights per run (split larger runs by seed)",
+            args.flights,
+            runner::MAX_FLIGHTS
+        );
     }
     let mut scenario = load_scenario(args.config.as_deref())?;
     if let Some(strategy) = args.strategy {
         scenario.flight.strategy = strategy;
         scenario.flight.navigator = None;
     }
+    let interrupted = crate::signals::interrupted()?;
+    let format = args.format;
+    let (tracks_name, flights_name) = (format.file_name("tracks"), format.file_name("flights"));
     let mut stage = Staged::new(&args.out)?;
+    let mut tracks_file = stage.create(&tracks_name)?;
+    let mut flights_file = stage.create(&flights_name)?;
+    let mut tracks_out = TableWriter::new(format, &mut tracks_file);
+    let mut flights_out = TableWriter::new(format, &mut flights_file);
     let bar = progress_bar(args.flights as u64, "flights");
-    let records = runner::simulate(&scenario, args.condition, args.flights, args.seed, &bar)?;
-    drop(bar);
-
-    let reached = records
-        .iter()
-        .filter(|r| r.outcome == Outcome::Source)
-        .count();
-    let summary = format!(
-        "{} flights ({}, {}, seed {}): {reached} reached the source ({:.0} %)",
-        records.len(),
+    let (mut total, mut reached) = (0usize, 0usize);
+    runner::simulate_streaming(
+        &scenario,
         args.condition,
-        strategy_name(&scenario),
+        Release::Cage,
+        0..args.flights,
         args.seed,
-        100.0 * reached as f64 / records.len() as f64
-    );
+        &bar,
+        |records| -> std::io::Result<_> {
+            let reached = records
+                .iter()
+                .filter(|r| r.outcome == Outcome::Source)
+                .count();
+            let tracks = Chunk::encode(format, &tracks_table(records.iter().map(|r| &r.track)))?;
+            let flights = Chunk::encode(format, &flights_table(&records))?;
+            Ok((tracks, flights, records.len(), reached))
+        },
+        |encoded| -> anyhow::Result<()> {
+            if interrupted.load(Ordering::Relaxed) {
+                bail!("interrupted: nothing was written to {}", args.out.display());
+            }
+            let (tracks, flights, n, r) = encoded?;
+            tracks_out.write(tracks)?;
+            flights_out.write(flights)?;
+            total += n;
+            reached += r;
+            Ok(())
+        },
+    )?;
+    drop(bar);
+    tracks_out.finish()?;
+    flights_out.finish()?;
+    drop((tracks_file, flights_file));
     stage.write_bytes("scenario.toml", scenario.to_toml_string().as_bytes())?;
-    stage.write_with("flights.csv", |w| write_flights_csv(w, &records))?;
-    let tracks: Vec<_> = records.into_iter().map(|r| r.track).collect();
-    stage.write_with("tracks.csv", |w| write_tracks_csv(w, &tracks))?;
     stage
         .commit()
         .with_context(|| format!("cannot write into {}", args.out.display()))?;
     println!(
-        "{summary}; wrote tracks.csv, flights.csv and scenario.toml in {}",
+        "{total} flights ({}, {}, seed {}): {reached} reached the source ({:.0} %); wrote {tracks_name}, {flights_name} and scenario.toml in {}",
+        args.condition,
+        strategy_name(&scenario),
+        args.seed,
+        100.0 * reached as f64 / total as f64,
         args.out.display()
     );
     Ok(())

@@ -7,7 +7,8 @@ use mothnav_harness::output::Staged;
 use mothnav_harness::progress::Progress;
 use mothnav_harness::study::{self, StudyConfig};
 use mothnav_harness::study_report;
-use mothnav_harness::tracks::{DEFAULT_MAX_GAP_S, ReadOptions, read_tracks_csv_with};
+use mothnav_harness::table::Format;
+use mothnav_harness::tracks::{DEFAULT_MAX_GAP_S, ReadOptions, read_tracks_with};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -20,8 +21,8 @@ pub struct StudyArgs {
     /// Seed of every random stream.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Measured flights (`flight,t,x,y,z[,condition]`) for the ablation fit, instead of
-    /// held-out simulated flights.
+    /// Measured flights (CSV or Parquet `flight,t,x,y,z[,condition]`, or a `.braidz` archive)
+    /// for the ablation fit, instead of held-out simulated flights.
     #[arg(long)]
     pub measured: Option<PathBuf>,
     /// Largest allowed time step within a `--measured` flight, s (a longer gap is an error;
@@ -44,7 +45,10 @@ pub struct StudyArgs {
     /// condition, 3 fit runs, 4 competition flights at two intensities).
     #[arg(long, hide = true)]
     pub quick: bool,
-    /// Output directory: report.md, eer.csv, the other tables, figures/.
+    /// Table format of every table: `csv` or `parquet`.
+    #[arg(long, default_value = "csv", value_parser = str::parse::<Format>)]
+    pub format: Format,
+    /// Output directory: report.md, eer.csv (or .parquet), the other tables, figures/.
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -73,7 +77,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<()> {
     }
     cfg.validate().map_err(|e| flag_error(e, STUDY_FLAGS))?;
     if let Some(path) = &args.measured {
-        let measured = read_tracks_csv_with(path, read)?;
+        let measured = read_tracks_with(path, read)?;
         if measured.is_empty() {
             bail!("{}: no flights", path.display());
         }
@@ -83,7 +87,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<()> {
         Box::new(progress_bar(len, what))
     })?;
     let mut stage = Staged::new(&args.out)?;
-    study_report::stage_outputs(&results, &mut stage)?;
+    study_report::stage_outputs(&results, args.format, &mut stage)?;
     stage
         .commit()
         .with_context(|| format!("cannot write into {}", args.out.display()))?;

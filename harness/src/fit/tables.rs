@@ -13,13 +13,11 @@ use super::configs::FitConfig;
 use super::resample::resample;
 use crate::kinematics::stencil_velocity;
 use crate::stats::Summary;
-use crate::stats::anderson_darling::{
-    AdError, AndersonDarling, PValue, SIGNIFICANCE_LEVELS, anderson_ksamp,
-};
+use crate::stats::anderson_darling::{AdError, AndersonDarling, PValue, anderson_ksamp};
 use crate::stats::pca::{AxisShares, axis_shares, pooled_covariance};
+use crate::table::{Column, Digits, Kind, Schema, Table, Values};
 use crate::tracks::Track;
 use std::fmt::Write as _;
-use std::io::{self, Write};
 
 /// Mean ± std over flights of one configuration.
 #[derive(Clone, Debug, PartialEq)]
@@ -254,91 +252,252 @@ impl Report {
         s
     }
 
-    /// `config,title,flights,mae_mean,mae_std,r2_mean,r2_std` for Table 1 or Table 2.
-    pub fn write_table_csv(w: &mut dyn Write, table: &[ConfigSummary]) -> io::Result<()> {
-        writeln!(w, "config,title,flights,mae_mean,mae_std,r2_mean,r2_std")?;
-        for c in table {
-            writeln!(
-                w,
-                "{},\"{}\",{},{},{},{},{}",
-                c.config.name(),
-                c.config.title(),
-                c.r2.n,
-                c.mae.mean,
-                c.mae.std,
-                c.r2.mean,
-                c.r2.std
-            )?;
-        }
-        Ok(())
+    /// The configurations' summaries as a [`TABLE1`] or [`TABLE2`] table.
+    pub fn config_table(schema: &'static Schema, table: &[ConfigSummary]) -> Table {
+        let f = |g: &dyn Fn(&ConfigSummary) -> f64| Values::floats(table.iter().map(g));
+        Table::new(schema)
+            .with("config", text(table.iter().map(|c| c.config.name())))
+            .with("title", text(table.iter().map(|c| c.config.title())))
+            .with(
+                "flights",
+                Values::Int(table.iter().map(|c| c.r2.n as i64).collect()),
+            )
+            .with("mae_mean", f(&|c| c.mae.mean))
+            .with("mae_std", f(&|c| c.mae.std))
+            .with("r2_mean", f(&|c| c.r2.mean))
+            .with("r2_std", f(&|c| c.r2.std))
     }
 
-    /// The tests as CSV: `samples,metric,statistic,crit_25,…,crit_0.1,p_value,p_kind,note`.
-    pub fn write_anderson_darling_csv(&self, w: &mut dyn Write) -> io::Result<()> {
-        write!(w, "samples,metric,statistic")?;
-        for l in SIGNIFICANCE_LEVELS {
-            write!(w, ",crit_{}", l * 100.0)?;
+    /// The tests as an [`ANDERSON_DARLING`] table; a test that could not be computed has empty
+    /// numbers and its reason in `note`.
+    pub fn anderson_darling_table(&self) -> Table {
+        let ok = |g: &dyn Fn(&AndersonDarling) -> f64| {
+            Values::Float(
+                self.tests
+                    .iter()
+                    .map(|t| t.result.as_ref().ok().map(g))
+                    .collect(),
+            )
+        };
+        let mut table = Table::new(&ANDERSON_DARLING)
+            .with(
+                "samples",
+                text_owned(self.tests.iter().map(|t| join_csv(&t.configs))),
+            )
+            .with("metric", text(self.tests.iter().map(|t| t.metric.name())))
+            .with("statistic", ok(&|r| r.statistic));
+        for (k, name) in CRITICAL_COLUMNS.iter().enumerate() {
+            table = table.with(name, ok(&|r| r.critical_values[k]));
         }
-        writeln!(w, ",p_value,p_kind,note")?;
-        for t in &self.tests {
-            write!(w, "{},{}", join_csv(&t.configs), t.metric.name())?;
-            match &t.result {
-                Ok(r) => {
-                    write!(w, ",{}", r.statistic)?;
-                    for c in r.critical_values {
-                        write!(w, ",{c}")?;
-                    }
-                    let kind = match r.p_kind {
-                        PValue::Interpolated => "interpolated",
-                        PValue::Capped => "capped",
-                        PValue::Floored => "floored",
-                    };
-                    writeln!(w, ",{},{kind},", r.p_value)?;
-                }
-                Err(e) => writeln!(w, "{},,,\"{e}\"", ",".repeat(8))?,
-            }
-        }
-        Ok(())
+        table
+            .with("p_value", ok(&|r| r.p_value))
+            .with(
+                "p_kind",
+                Values::Text(
+                    self.tests
+                        .iter()
+                        .map(|t| {
+                            t.result.as_ref().ok().map(|r| {
+                                match r.p_kind {
+                                    PValue::Interpolated => "interpolated",
+                                    PValue::Capped => "capped",
+                                    PValue::Floored => "floored",
+                                }
+                                .to_string()
+                            })
+                        })
+                        .collect(),
+                ),
+            )
+            .with(
+                "note",
+                Values::Text(
+                    self.tests
+                        .iter()
+                        .map(|t| t.result.as_ref().err().map(|e| e.to_string()))
+                        .collect(),
+                ),
+            )
     }
 
-    /// `of,axis,share` rows for x, y, z of the positions and of the velocities.
-    pub fn write_pca_csv(&self, w: &mut dyn Write) -> io::Result<()> {
-        writeln!(w, "of,axis,share")?;
+    /// The axis shares as a [`PCA`] table: x, y, z of the positions and of the velocities.
+    pub fn pca_table(&self) -> Table {
+        let mut rows: Vec<(&str, &str, f64)> = Vec::new();
         for (what, pca) in [("position", &self.pca), ("velocity", &self.pca_velocity)] {
             if let Some(p) = pca {
-                for (axis, share) in ["x", "y", "z"].iter().zip(p.share) {
-                    writeln!(w, "{what},{axis},{share}")?;
+                for (axis, share) in ["x", "y", "z"].into_iter().zip(p.share) {
+                    rows.push((what, axis, share));
                 }
             }
         }
-        Ok(())
+        Table::new(&PCA)
+            .with("of", text(rows.iter().map(|r| r.0)))
+            .with("axis", text(rows.iter().map(|r| r.1)))
+            .with("share", Values::floats(rows.iter().map(|r| r.2)))
     }
 }
 
-/// `flight,config,mae,r2`, one row per fit.
-pub fn write_fit_csv(w: &mut dyn Write, fits: &[FlightFit]) -> io::Result<()> {
-    writeln!(w, "flight,config,mae,r2")?;
-    for f in fits {
-        writeln!(
-            w,
-            "{},{},{},{}",
-            csv_field(&f.flight),
-            f.config.name(),
-            f.mae,
-            f.r2
-        )?;
-    }
-    Ok(())
+/// Stages `fit` and the report's tables (`table1`, `table2`, `anderson_darling`, `pca`) in
+/// `format`, the same for `mothnav fit` and the study.
+pub fn stage_fit_tables(
+    stage: &mut crate::output::Staged,
+    format: crate::table::Format,
+    fits: &[FlightFit],
+    report: &Report,
+) -> std::io::Result<()> {
+    stage.write_table(format, "fit", &fit_table(fits))?;
+    stage.write_table(
+        format,
+        "table1",
+        &Report::config_table(&TABLE1, &report.table1),
+    )?;
+    stage.write_table(
+        format,
+        "table2",
+        &Report::config_table(&TABLE2, &report.table2),
+    )?;
+    stage.write_table(format, "anderson_darling", &report.anderson_darling_table())?;
+    stage.write_table(format, "pca", &report.pca_table())
 }
 
-/// Quotes a CSV field when it needs it.
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
+/// One row per fit as a [`FIT`] table.
+pub fn fit_table(fits: &[FlightFit]) -> Table {
+    Table::new(&FIT)
+        .with(
+            "flight",
+            Values::ids(fits.iter().map(|f| f.flight.as_str())),
+        )
+        .with("config", text(fits.iter().map(|f| f.config.name())))
+        .with("mae", Values::floats(fits.iter().map(|f| f.mae)))
+        .with("r2", Values::floats(fits.iter().map(|f| f.r2)))
+}
+
+fn text<'a>(values: impl Iterator<Item = &'a str>) -> Values {
+    Values::Text(values.map(|s| Some(s.to_string())).collect())
+}
+
+fn text_owned(values: impl Iterator<Item = String>) -> Values {
+    Values::Text(values.map(Some).collect())
+}
+
+/// The columns of the critical values, at
+/// [`crate::stats::anderson_darling::SIGNIFICANCE_LEVELS`] (in %).
+const CRITICAL_COLUMNS: [&str; 7] = [
+    "crit_25", "crit_10", "crit_5", "crit_2.5", "crit_1", "crit_0.5", "crit_0.1",
+];
+
+const fn float(name: &'static str, unit: &'static str, doc: &'static str) -> Column {
+    Column {
+        name,
+        kind: Kind::Float(Digits::Shortest),
+        unit,
+        doc,
     }
 }
+
+const fn string(name: &'static str, doc: &'static str) -> Column {
+    Column {
+        name,
+        kind: Kind::Text,
+        unit: "",
+        doc,
+    }
+}
+
+/// Per-flight fit scores (`fit`).
+pub static FIT: Schema = Schema {
+    name: "fit",
+    doc: "One row per measured flight and configuration: the fit's scores.",
+    columns: &[
+        Column {
+            name: "flight",
+            kind: Kind::Id,
+            unit: "",
+            doc: "measured flight identifier",
+        },
+        string("config", "configuration (mothpy-3d, 3d+acceleration, …)"),
+        float(
+            "mae",
+            "m",
+            "mean Euclidean distance along the DTW warping path",
+        ),
+        float(
+            "r2",
+            "",
+            "coefficient of determination of the aligned mean route",
+        ),
+    ],
+};
+
+const CONFIG_COLUMNS: &[Column] = &[
+    string("config", "configuration"),
+    string("title", "the configuration's name in the paper's table"),
+    Column {
+        name: "flights",
+        kind: Kind::Int,
+        unit: "",
+        doc: "measured flights fitted",
+    },
+    float("mae_mean", "m", "mean MAE over flights"),
+    float("mae_std", "m", "standard deviation of MAE over flights"),
+    float("r2_mean", "", "mean R² over flights"),
+    float("r2_std", "", "standard deviation of R² over flights"),
+];
+
+/// The paper's Table 1 (`fit`).
+pub static TABLE1: Schema = Schema {
+    name: "table1",
+    doc: "The paper's Table 1: one row per simulator configuration, mean ± std over flights.",
+    columns: CONFIG_COLUMNS,
+};
+
+/// The paper's Table 2 (`fit`).
+pub static TABLE2: Schema = Schema {
+    name: "table2",
+    doc: "The paper's Table 2: MothPy-3D and the 2D model in the projections XY, XZ, YZ.",
+    columns: CONFIG_COLUMNS,
+};
+
+/// The Anderson–Darling tests (`fit`).
+pub static ANDERSON_DARLING: Schema = Schema {
+    name: "anderson_darling",
+    doc: "One row per k-sample Anderson–Darling test (Scholz & Stephens 1987) between \
+          configurations' per-flight scores; numbers empty and `note` saying why when a test \
+          cannot be computed.",
+    columns: &[
+        string("samples", "the compared configurations, `a vs b vs …`"),
+        string("metric", "the compared score: mae or r2"),
+        float("statistic", "", "the standardised statistic"),
+        float("crit_25", "", "critical value at 25 % significance"),
+        float("crit_10", "", "critical value at 10 %"),
+        float("crit_5", "", "critical value at 5 %"),
+        float("crit_2.5", "", "critical value at 2.5 %"),
+        float("crit_1", "", "critical value at 1 %"),
+        float("crit_0.5", "", "critical value at 0.5 %"),
+        float("crit_0.1", "", "critical value at 0.1 %"),
+        float("p_value", "", "approximate p-value"),
+        string(
+            "p_kind",
+            "interpolated, or capped/floored at the table's ends",
+        ),
+        string("note", "why the test could not be computed"),
+    ],
+};
+
+/// The PCA of the measured tracks (`fit`).
+pub static PCA: Schema = Schema {
+    name: "pca",
+    doc: "Each axis' share of the measured tracks' pooled within-flight variance.",
+    columns: &[
+        string("of", "position or velocity"),
+        string("axis", "x, y or z"),
+        float(
+            "share",
+            "",
+            "the axis' share of the total variance (the three sum to 1)",
+        ),
+    ],
+};
 
 fn join(configs: &[FitConfig]) -> String {
     configs
@@ -419,15 +578,13 @@ mod tests {
             md.contains("| **MAE** (m) |") && md.contains("MothPy-3D + noisy input"),
             "{md}"
         );
-        let mut csv = Vec::new();
-        Report::write_table_csv(&mut csv, &report.table2).unwrap();
-        let csv = String::from_utf8(csv).unwrap();
+        let csv = csv(&Report::config_table(&TABLE2, &report.table2));
         assert_eq!(csv.lines().count(), 5);
         assert!(
             csv.lines()
                 .nth(2)
                 .unwrap()
-                .starts_with("mothpy-2d-xy,\"MothPy-2D XY\",6,")
+                .starts_with("mothpy-2d-xy,MothPy-2D XY,6,")
         );
     }
 
@@ -439,9 +596,7 @@ mod tests {
             .collect();
         let report = Report::new(&fits, &[], 0.01);
         assert!(report.tests.iter().all(|t| t.result.is_err()));
-        let mut csv = Vec::new();
-        report.write_anderson_darling_csv(&mut csv).unwrap();
-        let csv = String::from_utf8(csv).unwrap();
+        let csv = csv(&report.anderson_darling_table());
         let header_cols = csv.lines().next().unwrap().split(',').count();
         for line in csv.lines().skip(1) {
             let cols = line.split(',').count();
@@ -452,12 +607,17 @@ mod tests {
 
     #[test]
     fn fit_csv_quotes_awkward_flight_names() {
-        let mut out = Vec::new();
-        write_fit_csv(&mut out, &[fit(0, FitConfig::ALL[0], 0.25, 0.5)]).unwrap();
+        let mut awkward = fit(0, FitConfig::ALL[0], 0.25, 0.5);
+        awkward.flight = "a,\"b\"".into();
         assert_eq!(
-            String::from_utf8(out).unwrap(),
-            "flight,config,mae,r2\n0,mothpy-3d,0.25,0.5\n"
+            csv(&fit_table(&[fit(0, FitConfig::ALL[0], 0.25, 0.5), awkward])),
+            "flight,config,mae,r2\n0,mothpy-3d,0.25,0.5\n\"a,\"\"b\"\"\",mothpy-3d,0.25,0.5\n"
         );
-        assert_eq!(csv_field("a,b"), "\"a,b\"");
+    }
+
+    fn csv(table: &Table) -> String {
+        let mut out = Vec::new();
+        table.write(crate::table::Format::Csv, &mut out).unwrap();
+        String::from_utf8(out).unwrap()
     }
 }

@@ -12,10 +12,10 @@ use super::{SegmentConfig, SegmentError, Segmentation, Solver, segment_track};
 use crate::error::ScenarioError;
 use crate::kinematics::MIN_SAMPLES;
 use crate::label::Label;
+use crate::table::Table;
 use crate::tracks::Track;
 use rayon::prelude::*;
 use serde_json::{Value, json};
-use std::io::{self, Write};
 
 /// The segmentation of one flight, with its agreement with the truth when the track has one.
 #[derive(Clone, Debug, PartialEq)]
@@ -140,19 +140,15 @@ pub fn uniform_dt(track: &Track) -> Result<f64, SegmentError> {
     Ok(dt)
 }
 
-/// Writes `labels.csv`: header `flight,t,phase`, one row per sample, phase `explore|exploit`.
-pub fn write_labels_csv(
-    w: &mut dyn Write,
-    tracks: &[Track],
-    labels: &[FlightLabels],
-) -> io::Result<()> {
-    writeln!(w, "flight,t,phase")?;
-    for (track, fl) in tracks.iter().zip(labels) {
-        for (t, label) in track.t.iter().zip(&fl.segmentation.labels) {
-            writeln!(w, "{},{t},{}", track.flight, label.as_str())?;
-        }
-    }
-    Ok(())
+/// Every flight's labels as a [`crate::labels::LABELS`] table (`labels.csv`/`.parquet`).
+pub fn flight_labels_table(tracks: &[Track], labels: &[FlightLabels]) -> Table {
+    crate::labels::labels_table(tracks.iter().zip(labels).map(|(track, fl)| {
+        (
+            track.flight.as_str(),
+            track.t.as_slice(),
+            fl.segmentation.labels.as_slice(),
+        )
+    }))
 }
 
 /// The summary: settings, per flight `k`, score and switch times (the time of the first sample

@@ -1,0 +1,48 @@
+//! `docs/tables.md` documents every table that the table schemas describe, generated from the
+//! schemas themselves so the two cannot drift apart. Re-bless after a schema change with
+//! `MOTHNAV_BLESS=1 cargo test --test tables_doc`.
+
+use mothnav_harness::fit::tables::{ANDERSON_DARLING, FIT, PCA, TABLE1, TABLE2};
+use mothnav_harness::{compete, eer, labels, plume_stats, runner, shape, study_report, tracks};
+
+const BEGIN: &str = "<!-- begin: generated from the table schemas -->\n";
+const END: &str = "<!-- end: generated -->\n";
+
+#[test]
+fn docs_tables_md_matches_the_schemas() {
+    let mut generated = String::from(BEGIN);
+    for schema in [
+        &tracks::TRACKS,
+        &runner::FLIGHTS,
+        &labels::LABELS,
+        &eer::EER_CURVE,
+        &eer::FLIGHT_EER,
+        &compete::COMPETE,
+        &FIT,
+        &TABLE1,
+        &TABLE2,
+        &ANDERSON_DARLING,
+        &PCA,
+        &study_report::SEGMENTATION,
+        &shape::FLIGHT_SHAPE,
+        &plume_stats::PLUME_STATS,
+        &plume_stats::PLUME_WIDTH,
+    ] {
+        generated += "\n";
+        generated += &schema.markdown();
+    }
+    generated += "\n";
+    generated += END;
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/tables.md");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (Some(a), Some(b)) = (text.find(BEGIN), text.find(END)) else {
+        panic!("docs/tables.md lacks the generated section markers");
+    };
+    let current = &text[a..b + END.len()];
+    if std::env::var_os("MOTHNAV_BLESS").is_some() {
+        let blessed = text.replacen(current, &generated, 1);
+        std::fs::write(&path, blessed).unwrap();
+        return;
+    }
+    assert_eq!(current, generated, "re-bless with MOTHNAV_BLESS=1");
+}
