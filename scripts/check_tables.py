@@ -137,7 +137,10 @@ def commands(tmp, config, fmt):
     """(output directory, mothnav arguments) of every command, tables in `fmt`; the inputs of
     segment, eer and fit are the simulate output of the same format."""
     sim = tmp / f"sim_{fmt}"
-    tracks = sim / f"tracks.{fmt}"
+    # The Parquet readers get the CSV's values written by pyarrow (see `tracks_from_csv`), so
+    # the labels must match exactly; the simulated Parquet holds unrounded positions, on which a
+    # flight whose best segmentation is a near-tie may flip.
+    tracks = sim / "tracks.csv" if fmt == "csv" else tmp / "tracks_from_csv.parquet"
     labels = tmp / f"segment_{fmt}" / f"labels.{fmt}"
     return [
         (sim, ["simulate", "--condition", "disturbed", "--flights", "7", "--seed", "3",
@@ -150,6 +153,12 @@ def commands(tmp, config, fmt):
                               "--config", str(config)]),
         (tmp / f"study_{fmt}", ["study", "--quick", "--flights", "6", "--config", str(config)]),
     ]
+
+
+def tracks_from_csv(tmp):
+    """The CSV tracks of `simulate`, as read by pandas, written by pyarrow as Parquet."""
+    frame = pd.read_csv(tmp / "sim_csv" / "tracks.csv")
+    frame.to_parquet(tmp / "tracks_from_csv.parquet", index=False)
 
 
 def write_measured(tmp):
@@ -176,6 +185,8 @@ def main():
         config.write_text(SHORT)
         write_measured(tmp)
         for fmt in ("csv", "parquet"):
+            if fmt == "parquet":
+                tracks_from_csv(tmp)
             for out, command in commands(tmp, config, fmt):
                 run(args.mothnav, *command, "--format", fmt, "--out", str(out))
         for out, _ in commands(tmp, config, "csv"):
