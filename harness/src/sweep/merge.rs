@@ -8,10 +8,11 @@
 
 use super::plan::{KeyType, Plan, strategy_name};
 use super::shard::{ShardState, shard_table, state};
-use super::table::{FlightColumns, parquet_writer, read_parquet, schema};
+use super::table::{FlightColumns, read_parquet, schema};
 use crate::condition::Condition;
 use crate::stats::median;
 use crate::stats::wilson::SuccessPct;
+use crate::table::parquet_file::Writer;
 use arrow_array::Array;
 use std::io::{self, Write};
 use std::path::Path;
@@ -122,7 +123,8 @@ pub fn merge(dir: &Path, plan: &Plan) -> Result<Merged, MergeError> {
         });
     }
     let schema = schema(&plan.keys);
-    let mut writer = parquet_writer(Vec::new(), schema.clone())?;
+    let mut flights_parquet = Vec::new();
+    let mut writer = Writer::new(&mut flights_parquet, schema.clone())?;
     // Per cell: successes, durations and T/τ of the flights that reached the source, flights.
     let mut acc: Vec<(usize, Vec<f64>, Vec<f64>)> = vec![(0, Vec::new(), Vec::new()); plan.cells];
     for shard in &plan.shards {
@@ -141,10 +143,10 @@ pub fn merge(dir: &Path, plan: &Plan) -> Result<Merged, MergeError> {
                     }
                 }
             }
-            writer.write(&batch).map_err(io::Error::other)?;
+            writer.write(&batch)?;
         }
     }
-    let flights_parquet = writer.into_inner().map_err(io::Error::other)?;
+    writer.finish()?;
     let mut cells = Vec::with_capacity(plan.cells);
     for (cell, (flights, mut durations, mut times)) in acc.into_iter().enumerate() {
         // Every cell has shards in a built plan.

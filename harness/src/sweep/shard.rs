@@ -9,10 +9,11 @@
 //! file system can tell a shard running here from one left behind.
 
 use super::plan::{Plan, Shard};
-use super::table::{parquet_writer, schema, shard_batch};
+use super::table::{schema, shard_batch};
 use crate::error::ScenarioError;
 use crate::progress::Progress;
 use crate::runner::simulate_range;
+use crate::table::parquet_file::Writer;
 use serde::{Deserialize, Serialize};
 use std::fs;
 use std::hash::Hasher;
@@ -241,13 +242,10 @@ fn fly_and_keep(
     let records = simulate_range(&scenario, shard.condition, start..end, shard.seed, progress)
         .map_err(scenario_fail)?;
     let batch = shard_batch(plan, shard, &records).map_err(io_fail)?;
-    let mut writer = parquet_writer(Vec::new(), schema(&plan.keys)).map_err(io_fail)?;
-    writer
-        .write(&batch)
-        .map_err(|e| io_fail(io::Error::other(e)))?;
-    let bytes = writer
-        .into_inner()
-        .map_err(|e| io_fail(io::Error::other(e)))?;
+    let mut bytes = Vec::new();
+    let mut writer = Writer::new(&mut bytes, schema(&plan.keys)).map_err(io_fail)?;
+    writer.write(&batch).map_err(io_fail)?;
+    writer.finish().map_err(io_fail)?;
     write_atomically(&table_path(dir, id), &bytes).map_err(io_fail)?;
     let marker = DoneMarker {
         shard: id,

@@ -3,9 +3,9 @@
 //! Columns: one per swept key (named as the key, typed as [`KeyType`] says), `condition`,
 //! `strategy`, `cell` (the cell's index in the plan), `flight` (the flight's index within its
 //! cell), `outcome` (`source`, `left` or `timeout`), `duration_s`, `path_length_m` and
-//! `relative_time` (MothPy's T/τ; null unless the source was reached). The writer's settings are
-//! fixed — Snappy, row groups of [`ROW_GROUP_ROWS`] rows, `created_by` naming mothnav's version, no timestamps — so the
-//! same rows give the same bytes on every machine.
+//! `relative_time` (MothPy's T/τ; null unless the source was reached). Shards and the merge
+//! write it with the table layer's [`Writer`](crate::table::parquet_file::Writer), whose
+//! settings are fixed, so the same rows give the same bytes on every machine.
 
 use super::plan::{Key, KeyType, Plan, Shard, strategy_name};
 use crate::flight::FlightRecord;
@@ -13,11 +13,8 @@ use arrow_array::cast::AsArray;
 use arrow_array::types::{Float64Type, Int64Type};
 use arrow_array::{ArrayRef, BooleanArray, Float64Array, Int64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
-use parquet::arrow::ArrowWriter;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-use parquet::basic::Compression;
-use parquet::file::properties::WriterProperties;
-use std::io::{self, Write};
+use std::io;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -113,19 +110,6 @@ pub fn shard_batch(
         records.iter().map(|r| r.relative_time),
     )));
     RecordBatch::try_new(schema(&plan.keys), columns).map_err(io::Error::other)
-}
-
-/// Rows per row group: fixed, so that the same rows give the same row groups.
-pub const ROW_GROUP_ROWS: usize = 1 << 17;
-
-/// A Parquet writer of `schema` with the fixed settings; finish it with `into_inner`.
-pub fn parquet_writer<W: Write + Send>(w: W, schema: SchemaRef) -> io::Result<ArrowWriter<W>> {
-    let props = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
-        .set_created_by(concat!("mothnav ", env!("CARGO_PKG_VERSION")).into())
-        .set_max_row_group_row_count(Some(ROW_GROUP_ROWS))
-        .build();
-    ArrowWriter::try_new(w, schema, Some(props)).map_err(io::Error::other)
 }
 
 /// Reads every batch of Parquet file `path`, which must have `schema`'s columns.
