@@ -15,9 +15,10 @@ from __future__ import annotations
 import io
 import json
 import os
-from typing import Any, Dict, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
+import numpy.typing as npt
 import pyarrow as pa
 import pyarrow.csv as pacsv
 
@@ -119,7 +120,8 @@ class Scenario:
 
     def to_dict(self) -> Dict[str, Any]:
         """The scenario as nested dicts; :meth:`from_dict` reads it back to an equal scenario."""
-        return json.loads(self._inner.to_json())
+        d: Dict[str, Any] = json.loads(self._inner.to_json())
+        return d
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Scenario) and self._inner == other._inner
@@ -199,20 +201,21 @@ class Navigator:
     @staticmethod
     def preset_config(name: str) -> Dict[str, Any]:
         """The parameters of a preset as a dict (edit it and pass it to ``Navigator``)."""
-        return json.loads(_mothnav.Navigator.preset_json(name))
+        d: Dict[str, Any] = json.loads(_mothnav.Navigator.preset_json(name))
+        return d
 
     @property
     def phase(self) -> str:
         """The current phase: ``"wait"``, ``"exploit"`` or ``"explore"``."""
         return self._inner.phase
 
-    def step(self, odor: bool, wind) -> Tuple[np.ndarray, str]:
+    def step(self, odor: bool, wind: Sequence[float]) -> Tuple[np.ndarray, str]:
         """One tick: odor detected or not, the sensed wind (3 floats, m/s; NaN = dropout) →
         ``(velocity float32[3] m/s, phase)``."""
         v, p = self._inner.step(bool(odor), [float(w) for w in wind])
         return np.array(v, dtype=np.float32), p
 
-    def run(self, odor, wind) -> Tuple[np.ndarray, np.ndarray]:
+    def run(self, odor: npt.ArrayLike, wind: npt.ArrayLike) -> Tuple[np.ndarray, np.ndarray]:
         """Ticks over ``odor`` (bool ``[n]``) and ``wind`` (float ``[n, 3]``, m/s) →
         ``(velocities float32[n, 3] m/s, phases str[n])``."""
         v, codes = self._inner.run(
@@ -230,11 +233,11 @@ class Follower:
     def __init__(self, a_max: float, dt: float, scalar: str = "f32") -> None:
         self._inner = _mothnav.Follower(float(a_max), float(dt), _scalar_check(scalar))
 
-    def step(self, desired) -> np.ndarray:
+    def step(self, desired: Sequence[float]) -> np.ndarray:
         """One tick: desired velocity (3 floats, m/s) → flown velocity float32[3] (m/s)."""
         return np.array(self._inner.step([float(v) for v in desired]), dtype=np.float32)
 
-    def run(self, desired) -> np.ndarray:
+    def run(self, desired: npt.ArrayLike) -> np.ndarray:
         """Ticks over ``desired`` (float ``[n, 3]``, m/s) → flown velocities float32[n, 3]."""
         return self._inner.run(np.ascontiguousarray(desired, dtype=np.float64))
 
@@ -249,11 +252,11 @@ class Detector:
     def __init__(self, dt: float, scalar: str = "f32", **settings: Any) -> None:
         self._inner = _mothnav.Detector(float(dt), _scalar_check(scalar), **settings)
 
-    def push(self, velocity) -> str:
+    def push(self, velocity: Sequence[float]) -> str:
         """One tick: flown velocity (3 floats, m/s) → ``"explore"`` or ``"exploit"``."""
         return self._inner.push([float(v) for v in velocity])
 
-    def run(self, velocities) -> np.ndarray:
+    def run(self, velocities: npt.ArrayLike) -> np.ndarray:
         """Ticks over ``velocities`` (float ``[n, 3]``, m/s) → labels str[n]."""
         codes = self._inner.run(np.ascontiguousarray(velocities, dtype=np.float64))
         return _LABEL_NAMES[codes]

@@ -1,9 +1,22 @@
 # Type stubs of the native module; the documented API is the `mothnav` package (__init__.py).
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple, final
 
 import numpy as np
 import numpy.typing as npt
 
+__all__ = [
+    "Scenario",
+    "Navigator",
+    "Follower",
+    "Detector",
+    "simulate",
+    "segment",
+    "eer",
+    "fit",
+    "plume_stats",
+]
+
+@final
 class Scenario:
     @staticmethod
     def defaults() -> Scenario: ...
@@ -16,10 +29,11 @@ class Scenario:
     def to_toml(self) -> str: ...
     def to_json(self) -> str: ...
 
+@final
 class Navigator:
-    def __init__(
-        self, preset: Optional[str], config_json: Optional[str], dt: float, seed: int, scalar: str = "f32"
-    ) -> None: ...
+    def __new__(
+        cls, preset: Optional[str], config_json: Optional[str], dt: float, seed: int, scalar: str = "f32"
+    ) -> Navigator: ...
     @staticmethod
     def preset_json(name: str) -> str: ...
     @property
@@ -29,14 +43,16 @@ class Navigator:
         self, odor: npt.NDArray[np.bool_], wind: npt.NDArray[np.float64]
     ) -> Tuple[npt.NDArray[np.float32], npt.NDArray[np.int8]]: ...
 
+@final
 class Follower:
-    def __init__(self, a_max: float, dt: float, scalar: str = "f32") -> None: ...
+    def __new__(cls, a_max: float, dt: float, scalar: str = "f32") -> Follower: ...
     def step(self, desired: Sequence[float]) -> List[float]: ...
     def run(self, desired: npt.NDArray[np.float64]) -> npt.NDArray[np.float32]: ...
 
+@final
 class Detector:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         dt: float,
         scalar: str = "f32",
         tau: Optional[float] = None,
@@ -45,7 +61,7 @@ class Detector:
         min_speed: Optional[float] = None,
         min_dwell: Optional[float] = None,
         upwind: Optional[Sequence[float]] = None,
-    ) -> None: ...
+    ) -> Detector: ...
     def push(self, velocity: Sequence[float]) -> str: ...
     def run(self, velocities: npt.NDArray[np.float64]) -> npt.NDArray[np.int8]: ...
 

@@ -71,7 +71,12 @@ fn rows3(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<[f64; 3]>> {
             a.shape()
         )));
     }
-    Ok(a.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect())
+    // The wrappers pass C-contiguous arrays: one flat copy (the GIL is held while the array is
+    // read, since Python may still write to it), rows only for a strided array from elsewhere.
+    Ok(match a.as_slice() {
+        Some(flat) => flat.chunks_exact(3).map(|r| [r[0], r[1], r[2]]).collect(),
+        None => a.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect(),
+    })
 }
 
 /// `[n, 3]` float32 array from `n` vectors.

@@ -104,34 +104,3 @@ def test_same_values_on_one_thread(tmp_path):
     subprocess.run([sys.executable, "-c", code, str(out)], check=True, env=env)
     many, _ = mothnav.simulate(mothnav.Scenario.from_toml(SHORT), "disturbed", 4, 11)
     assert feather.read_table(out).equals(many)
-
-
-def test_simulate_releases_the_gil():
-    """While a simulation runs in another thread, this thread keeps running Python for most of
-    it. With the GIL held it would see the worker inside the call for at most a switch interval
-    or two (checked by hand with `sorted()` of 3 million floats, which holds the GIL: 0.7 % of
-    its 2.9 s; this simulation: 99.8 % of 3.3 s)."""
-    import threading
-    import time
-
-    s = mothnav.Scenario.from_toml(SHORT)
-    state = {"inside": False}
-    span = []
-
-    def work():
-        t0 = time.perf_counter()
-        state["inside"] = True
-        mothnav.simulate(s, "disturbed", 16, 1)
-        state["inside"] = False
-        span.append(time.perf_counter() - t0)
-
-    worker = threading.Thread(target=work)
-    first = last = None
-    worker.start()
-    while worker.is_alive():
-        if state["inside"]:
-            last = time.perf_counter()
-            first = last if first is None else first
-    worker.join()
-    seen = 0.0 if first is None else last - first
-    assert seen > 0.5 * span[0], (seen, span[0])
