@@ -99,7 +99,10 @@ impl Plume {
         if let Some(w) = &mut self.wake {
             w.set_time(t);
         }
-        self.index.rebuild(&self.puffs, self.mass);
+        // Nothing queries the plume during the warm-up: the index is first needed at t = 0.
+        if self.tick >= 0 {
+            self.index.rebuild(&self.puffs, self.mass);
+        }
     }
 
     /// Current time, s (0 when flights start).
