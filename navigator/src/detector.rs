@@ -192,6 +192,8 @@ impl<S: Scalar> Detector<S> {
     /// one faster than [`SPEED_MAX`] (100 m/s: a tracking glitch, or a saturated fixed-point
     /// value), is skipped: the means stay as they were. (A huge sample would dominate the
     /// means for seconds, and one whose square overflows `f32` would make them NaN for good.)
+    // Per tick: always inlined, see `Navigator::step`.
+    #[inline(always)]
     pub fn push(&mut self, v: Vec3<S>) -> EePhase {
         self.ticks_since_switch = self.ticks_since_switch.saturating_add(1);
         let q = v.norm_sq();

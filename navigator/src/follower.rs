@@ -61,6 +61,8 @@ impl<S: Scalar> Follower<S> {
 
     /// Steps toward `desired` and returns the new actual velocity. A non-finite `desired` (or a
     /// difference too large to measure) is ignored: the velocity is kept.
+    // Per tick: always inlined, see `Navigator::step`.
+    #[inline(always)]
     pub fn step(&mut self, desired: Vec3<S>) -> Vec3<S> {
         let dv = desired - self.velocity;
         let q = dv.norm_sq();
@@ -88,7 +90,8 @@ impl<S: Scalar> Follower<S> {
 /// `max_dv/|dv|` would keep only a few significant bits. So when a component exceeds 64 m/s
 /// (rare in a navigator's own commands, at most 100 m/s) the direction is taken from
 /// `dv·2⁻⁹`, whose square cannot saturate, normalised first and then scaled by `max_dv`.
-#[inline]
+// Per tick: always inlined, see `Navigator::step`.
+#[inline(always)]
 fn toward<S: Scalar>(dv: Vec3<S>, q: S, max_dv: S) -> Vec3<S> {
     let big = S::from_f32(64.0);
     if dv.x.abs() > big || dv.y.abs() > big || dv.z.abs() > big {

@@ -29,7 +29,8 @@ impl<S: Scalar> WindFrame<S> {
     /// unchanged. Overflow: `|w|²` infinite in `f32`, or saturated at the type's maximum in
     /// fixed point (winds above ~181 m/s in Q16.16), which would give a direction longer
     /// than 1; [`Vec3::normalized`] rejects both.
-    #[inline]
+    // Per tick: always inlined, see `Navigator::step`.
+    #[inline(always)]
     pub fn update(&mut self, wind: Vec3<S>) {
         if let Some(u) = (-wind).normalized() {
             self.upwind = repair(u);
@@ -51,7 +52,8 @@ impl<S: Scalar> WindFrame<S> {
 
     /// Unit vector ⟂ wind and `cross`, with a non-negative vertical component: `cross × upwind`
     /// with `cross.z = 0` (four products instead of six).
-    #[inline]
+    // Per tick: always inlined, see `Navigator::step`.
+    #[inline(always)]
     pub fn up(&self) -> Vec3<S> {
         let (c, u) = (self.cross, self.upwind);
         Vec3::new(c.y * u.z, -(c.x * u.z), c.x * u.y - c.y * u.x)

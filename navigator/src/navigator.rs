@@ -161,7 +161,12 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
     /// assert!((v.norm_sq() - 0.16).abs() < 1e-3); // |v| = 0.4 m/s (no root: backend-independent)
     /// # Ok::<(), mothnav_navigator::ConfigError>(())
     /// ```
-    #[inline]
+    // `inline(always)`, here, on the per-tick helpers below and in `WindFrame`, `Follower` and
+    // `Detector`: every caller gets the whole tick inlined, however many callers a binary has.
+    // With two (the C ABI's `step` and its pilot's `tick`, in one library) LLVM otherwise keeps
+    // one shared copy out of line: 423 instead of 372 instructions a pilot tick on the
+    // Cortex-M4F (`scripts/firmware.sh`'s C-ABI image).
+    #[inline(always)]
     pub fn step(&mut self, sense: Sense<S>) -> Command<S> {
         self.frame.update(sense.wind);
         let phase = self.next_phase(sense.odor);
@@ -184,7 +189,7 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
     }
 
     /// Updates the detection timers and returns this tick's phase.
-    #[inline]
+    #[inline(always)]
     fn next_phase(&mut self, odor: bool) -> Phase {
         let was = self.prev_odor;
         self.prev_odor = odor;
@@ -223,7 +228,7 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn surge_direction(&mut self, odor: bool) -> Vec3<S> {
         let rot = match self.plan.surge {
             SurgePlan::Upwind | SurgePlan::Crossing { .. } => return self.frame.upwind,
@@ -249,13 +254,13 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
     }
 
     /// Upwind turned by `rot` toward the current side, in the horizontal crosswind direction.
-    #[inline]
+    #[inline(always)]
     fn angled(&mut self, rot: Rot<S>) -> Vec3<S> {
         let cross = self.frame.crosswind(self.side);
         rot.toward(self.frame.upwind, cross)
     }
 
-    #[inline]
+    #[inline(always)]
     fn cast_direction(&mut self) -> Vec3<S> {
         let (base, schedule) = match self.plan.cast {
             CastPlan::Hover => return Vec3::ZERO,
@@ -299,7 +304,7 @@ impl<S: Scalar, R: RngCore> Navigator<S, R> {
         self.frame.crosswind(cross) + self.frame.up().scale(vert)
     }
 
-    #[inline]
+    #[inline(always)]
     fn wait_direction(&mut self) -> Vec3<S> {
         match self.plan.wait {
             WaitPlan::Hover => Vec3::ZERO,

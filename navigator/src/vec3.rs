@@ -69,7 +69,8 @@ impl<S: Scalar> Vec3<S> {
     /// The unit vector along `self`, or `None` when `self` is zero, tiny, not finite or too
     /// long to measure: `None` unless `1e-12 < |self|² < MAX`, a test that NaN, infinities,
     /// `f32` overflow and a saturated fixed-point `|self|²` all fail.
-    #[inline]
+    // Per tick (the wind frame's update): always inlined, see `Navigator::step`.
+    #[inline(always)]
     pub fn normalized(self) -> Option<Self> {
         recip_norm(self.norm_sq()).map(|k| self.scale(k))
     }
