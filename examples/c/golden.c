@@ -7,10 +7,13 @@
  * TRACE is tests/golden/trace.bin, EXPECTED_* tests/golden/expected_{f32,fix}.bin (the formats
  * are documented in firmware/src/golden.rs). Each tick runs the golden pilot: the `liberzon`
  * preset navigator at 75 Hz with seed 7, a follower bounded to 2 m/s^2 fed the navigator's
- * command, and the default detector fed the follower's velocity. The tick's outcome (command
- * velocity as raw 32-bit words, navigator phase, detector label) is digested with FNV-1a and
- * compared with the golden digest. Prints `scalar=... ticks=N mismatches=0` per scalar when
- * all agree; exits 1 at the first mismatch, naming the tick, and 2 on a bad file or call.
+ * command, and the default detector fed the follower's velocity — twice, side by side: through
+ * the pilot (`mothnav_pilot_*_tick`, all three in one storage and one call a tick, what firmware
+ * would use) and through the three separate calls. Each tick's outcome (command velocity as raw
+ * 32-bit words, navigator phase, detector label) is digested with FNV-1a and compared with the
+ * golden digest, for both; the pilot's flown velocity must also equal the follower's, bit for
+ * bit. Prints `scalar=... ticks=N mismatches=0` per scalar when all agree; exits 1 at the first
+ * mismatch, naming the tick and the entry point, and 2 on a bad file or call.
  *
  * Build: bash scripts/c_example.sh (or: cc -std=c11 -I navigator-ffi/include golden.c
  * libmothnav_ffi.a plus the system libraries `cargo rustc -- --print native-static-libs` lists).
@@ -35,6 +38,8 @@ static _Alignas(MOTHNAV_DETECTOR_F32_ALIGN) unsigned char detector_f32[MOTHNAV_D
 static _Alignas(MOTHNAV_NAVIGATOR_Q16_ALIGN) unsigned char nav_q16[MOTHNAV_NAVIGATOR_Q16_SIZE];
 static _Alignas(MOTHNAV_FOLLOWER_Q16_ALIGN) unsigned char follower_q16[MOTHNAV_FOLLOWER_Q16_SIZE];
 static _Alignas(MOTHNAV_DETECTOR_Q16_ALIGN) unsigned char detector_q16[MOTHNAV_DETECTOR_Q16_SIZE];
+static _Alignas(MOTHNAV_PILOT_F32_ALIGN) unsigned char pilot_f32[MOTHNAV_PILOT_F32_SIZE];
+static _Alignas(MOTHNAV_PILOT_Q16_ALIGN) unsigned char pilot_q16[MOTHNAV_PILOT_Q16_SIZE];
 
 struct file {
     const char *path;
@@ -148,9 +153,17 @@ static uint32_t float_bits(float x) {
     return u;
 }
 
-static void report_mismatch(const char *scalar, size_t tick, uint32_t got, uint32_t want) {
-    printf("scalar=%s mismatch at tick %zu: digest %08x, golden %08x\n", scalar, tick,
+static void report_mismatch(const char *scalar, const char *entry, size_t tick, uint32_t got,
+                            uint32_t want) {
+    printf("scalar=%s mismatch at tick %zu (%s): digest %08x, golden %08x\n", scalar, tick, entry,
            (unsigned)got, (unsigned)want);
+    exit(1);
+}
+
+/* The pilot's flown velocity differs from the separate follower's at this tick. */
+static void report_velocity_mismatch(const char *scalar, size_t tick) {
+    printf("scalar=%s mismatch at tick %zu: the pilot's velocity differs from the follower's\n",
+           scalar, tick);
     exit(1);
 }
 
@@ -160,6 +173,9 @@ static void replay_f32(const struct file *trace, const struct file *expected, si
     MothnavNavigatorF32 *nav;
     MothnavFollowerF32 *follower;
     MothnavDetectorF32 *detector;
+    MothnavPilotF32 *pilot;
+    check(mothnav_pilot_f32_init(pilot_f32, sizeof pilot_f32, cfg, A_MAX, dcfg, &err, &pilot),
+          "mothnav_pilot_f32_init", &err);
     check(mothnav_navigator_f32_init(nav_f32, sizeof nav_f32, cfg, &err, &nav),
           "mothnav_navigator_f32_init", &err);
     check(mothnav_follower_f32_init(follower_f32, sizeof follower_f32, A_MAX, DT, &err, &follower),
@@ -172,6 +188,15 @@ static void replay_f32(const struct file *trace, const struct file *expected, si
             .odor = r[0] != 0,
             .wind = {wind_f32(r[1]), wind_f32(r[2]), wind_f32(r[3])},
         };
+        uint32_t want = le32(expected->data + HEADER_LEN + EXPECTED_LEN * i);
+        MothnavPilotTickF32 tick;
+        check(mothnav_pilot_f32_tick(pilot, sense, &tick), "mothnav_pilot_f32_tick", NULL);
+        uint32_t pilot_bits[3] = {float_bits(tick.command.velocity.x),
+                                  float_bits(tick.command.velocity.y),
+                                  float_bits(tick.command.velocity.z)};
+        uint32_t got = outcome_digest(pilot_bits, tick.command.phase, tick.label);
+        if (got != want) report_mismatch("f32", "mothnav_pilot_f32_tick", i, got, want);
+
         MothnavCommandF32 cmd;
         MothnavVec3F32 velocity;
         MothnavEePhase label;
@@ -182,9 +207,12 @@ static void replay_f32(const struct file *trace, const struct file *expected, si
               NULL);
         uint32_t bits[3] = {float_bits(cmd.velocity.x), float_bits(cmd.velocity.y),
                             float_bits(cmd.velocity.z)};
-        uint32_t got = outcome_digest(bits, cmd.phase, label);
-        uint32_t want = le32(expected->data + HEADER_LEN + EXPECTED_LEN * i);
-        if (got != want) report_mismatch("f32", i, got, want);
+        got = outcome_digest(bits, cmd.phase, label);
+        if (got != want) report_mismatch("f32", "separate calls", i, got, want);
+        if (float_bits(tick.velocity.x) != float_bits(velocity.x) ||
+            float_bits(tick.velocity.y) != float_bits(velocity.y) ||
+            float_bits(tick.velocity.z) != float_bits(velocity.z))
+            report_velocity_mismatch("f32", i);
     }
     printf("scalar=f32 ticks=%zu mismatches=0\n", n);
 }
@@ -195,6 +223,9 @@ static void replay_q16(const struct file *trace, const struct file *expected, si
     MothnavNavigatorQ16 *nav;
     MothnavFollowerQ16 *follower;
     MothnavDetectorQ16 *detector;
+    MothnavPilotQ16 *pilot;
+    check(mothnav_pilot_q16_init(pilot_q16, sizeof pilot_q16, cfg, A_MAX, dcfg, &err, &pilot),
+          "mothnav_pilot_q16_init", &err);
     check(mothnav_navigator_q16_init(nav_q16, sizeof nav_q16, cfg, &err, &nav),
           "mothnav_navigator_q16_init", &err);
     check(mothnav_follower_q16_init(follower_q16, sizeof follower_q16, A_MAX, DT, &err, &follower),
@@ -207,6 +238,15 @@ static void replay_q16(const struct file *trace, const struct file *expected, si
             .odor = r[0] != 0,
             .wind = {wind_q16(r[1]), wind_q16(r[2]), wind_q16(r[3])},
         };
+        uint32_t want = le32(expected->data + HEADER_LEN + EXPECTED_LEN * i);
+        MothnavPilotTickQ16 tick;
+        check(mothnav_pilot_q16_tick(pilot, sense, &tick), "mothnav_pilot_q16_tick", NULL);
+        uint32_t pilot_bits[3] = {(uint32_t)tick.command.velocity.x,
+                                  (uint32_t)tick.command.velocity.y,
+                                  (uint32_t)tick.command.velocity.z};
+        uint32_t got = outcome_digest(pilot_bits, tick.command.phase, tick.label);
+        if (got != want) report_mismatch("q16", "mothnav_pilot_q16_tick", i, got, want);
+
         MothnavCommandQ16 cmd;
         MothnavVec3Q16 velocity;
         MothnavEePhase label;
@@ -217,9 +257,11 @@ static void replay_q16(const struct file *trace, const struct file *expected, si
               NULL);
         uint32_t bits[3] = {(uint32_t)cmd.velocity.x, (uint32_t)cmd.velocity.y,
                             (uint32_t)cmd.velocity.z};
-        uint32_t got = outcome_digest(bits, cmd.phase, label);
-        uint32_t want = le32(expected->data + HEADER_LEN + EXPECTED_LEN * i);
-        if (got != want) report_mismatch("q16", i, got, want);
+        got = outcome_digest(bits, cmd.phase, label);
+        if (got != want) report_mismatch("q16", "separate calls", i, got, want);
+        if (tick.velocity.x != velocity.x || tick.velocity.y != velocity.y ||
+            tick.velocity.z != velocity.z)
+            report_velocity_mismatch("q16", i);
     }
     printf("scalar=q16 ticks=%zu mismatches=0\n", n);
 }

@@ -96,6 +96,18 @@
 // Alignment of a Q16.16 navigator's storage, bytes.
 #define MOTHNAV_NAVIGATOR_Q16_ALIGN 8
 
+// Bytes of storage a `float` pilot needs (those of its three parts together).
+#define MOTHNAV_PILOT_F32_SIZE 288
+
+// Alignment of a `float` pilot's storage, bytes.
+#define MOTHNAV_PILOT_F32_ALIGN 8
+
+// Bytes of storage a Q16.16 pilot needs (those of its three parts together).
+#define MOTHNAV_PILOT_Q16_SIZE 288
+
+// Alignment of a Q16.16 pilot's storage, bytes.
+#define MOTHNAV_PILOT_Q16_ALIGN 8
+
 // The outcome of a call. Anything but `MOTHNAV_STATUS_OK` means nothing was written to the
 // out-pointers (an `init` also sets its handle out-pointer to `NULL`, if given one).
 typedef enum MothnavStatus {
@@ -148,6 +160,12 @@ typedef struct MothnavNavigatorF32 MothnavNavigatorF32;
 
 // A Q16.16 navigator in caller storage (opaque; a handle from `mothnav_navigator_q16_init`).
 typedef struct MothnavNavigatorQ16 MothnavNavigatorQ16;
+
+// A `float` pilot in caller storage (opaque; a handle from `mothnav_pilot_f32_init`).
+typedef struct MothnavPilotF32 MothnavPilotF32;
+
+// A Q16.16 pilot in caller storage (opaque; a handle from `mothnav_pilot_q16_init`).
+typedef struct MothnavPilotQ16 MothnavPilotQ16;
 
 // Every parameter of a navigator, in SI units (m, s, m/s, rad), flattened for C: each
 // strategy is a `*_mode` number plus the fields it uses (the others are ignored). The meaning
@@ -284,6 +302,26 @@ typedef struct MothnavCommandQ16 {
   // The phase that produced this command.
   enum MothnavPhase phase;
 } MothnavCommandQ16;
+
+// One tick of a pilot's output, `float`.
+typedef struct MothnavPilotTickF32 {
+  // The navigator's command: desired ground velocity (m/s) and its phase.
+  struct MothnavCommandF32 command;
+  // The velocity flown: the follower's step toward the command, m/s.
+  struct MothnavVec3F32 velocity;
+  // The detector's label of the velocity flown.
+  enum MothnavEePhase label;
+} MothnavPilotTickF32;
+
+// One tick of a pilot's output, Q16.16.
+typedef struct MothnavPilotTickQ16 {
+  // The navigator's command: desired ground velocity (m/s in Q16.16) and its phase.
+  struct MothnavCommandQ16 command;
+  // The velocity flown: the follower's step toward the command, m/s in Q16.16.
+  struct MothnavVec3Q16 velocity;
+  // The detector's label of the velocity flown.
+  enum MothnavEePhase label;
+} MothnavPilotTickQ16;
 
 #ifdef __cplusplus
 extern "C" {
@@ -479,6 +517,74 @@ enum MothnavStatus mothnav_navigator_f32_phase(const struct MothnavNavigatorF32 
 // As `mothnav_navigator_f32_phase`, with a handle from `mothnav_navigator_q16_init`.
 enum MothnavStatus mothnav_navigator_q16_phase(const struct MothnavNavigatorQ16 *nav,
                                                enum MothnavPhase *out);
+
+// Validates `*config` (the navigator, whose `dt` is also the follower's and the detector's
+// control period), `a_max` (the follower's acceleration bound, m/s², `> 0`, `INFINITY` for
+// none) and `*detector`, and places a `float` pilot into `storage` (`size` bytes, at least
+// `MOTHNAV_PILOT_F32_SIZE`, aligned to `MOTHNAV_PILOT_F32_ALIGN`): a navigator in the Wait
+// phase, a follower at rest, a detector in Explore. On success `*out` is the handle. An invalid
+// configuration returns `MOTHNAV_STATUS_INVALID_CONFIG` and, if `error` is not null, names the
+// field (of `MothnavNavigatorConfig`, `a_max`, or of `MothnavDetectorConfig`: no two share a
+// name) and the reason.
+//
+// # Safety
+// `storage` must be null or valid for writes of `size` bytes and used only through the handle
+// afterwards; `config` and `detector` null or readable; `error` and `out` null or writable.
+enum MothnavStatus mothnav_pilot_f32_init(void *storage,
+                                          size_t size,
+                                          const struct MothnavNavigatorConfig *config,
+                                          float a_max,
+                                          const struct MothnavDetectorConfig *detector,
+                                          struct MothnavConfigError *error,
+                                          struct MothnavPilotF32 **out);
+
+// As `mothnav_pilot_f32_init`, for a Q16.16 pilot (`MOTHNAV_PILOT_Q16_*`). The configurations
+// are the same `float` structs: validated and converted once.
+//
+// # Safety
+// As `mothnav_pilot_f32_init`.
+enum MothnavStatus mothnav_pilot_q16_init(void *storage,
+                                          size_t size,
+                                          const struct MothnavNavigatorConfig *config,
+                                          float a_max,
+                                          const struct MothnavDetectorConfig *detector,
+                                          struct MothnavConfigError *error,
+                                          struct MothnavPilotQ16 **out);
+
+// One control tick: reads `sense`, steps the navigator, the follower toward its command and
+// the detector on the follower's velocity, and writes all three results to `*out` — the same
+// values as `mothnav_navigator_f32_step`, `mothnav_follower_f32_step` and
+// `mothnav_detector_f32_push` called in turn.
+//
+// # Safety
+// `pilot` must be null or a handle from `mothnav_pilot_f32_init` whose storage is still valid,
+// not used concurrently; `out` null or writable.
+enum MothnavStatus mothnav_pilot_f32_tick(struct MothnavPilotF32 *pilot,
+                                          struct MothnavSenseF32 sense,
+                                          struct MothnavPilotTickF32 *out);
+
+// One control tick of a Q16.16 pilot (see `mothnav_pilot_f32_tick`).
+//
+// # Safety
+// As `mothnav_pilot_f32_tick`, with a handle from `mothnav_pilot_q16_init`.
+enum MothnavStatus mothnav_pilot_q16_tick(struct MothnavPilotQ16 *pilot,
+                                          struct MothnavSenseQ16 sense,
+                                          struct MothnavPilotTickQ16 *out);
+
+// The navigator phase of the last tick (`MOTHNAV_PHASE_WAIT` before the first).
+//
+// # Safety
+// `pilot` must be null or a handle from `mothnav_pilot_f32_init` whose storage is still valid;
+// `out` null or writable.
+enum MothnavStatus mothnav_pilot_f32_phase(const struct MothnavPilotF32 *pilot,
+                                           enum MothnavPhase *out);
+
+// The navigator phase of the last tick of a Q16.16 pilot.
+//
+// # Safety
+// As `mothnav_pilot_f32_phase`, with a handle from `mothnav_pilot_q16_init`.
+enum MothnavStatus mothnav_pilot_q16_phase(const struct MothnavPilotQ16 *pilot,
+                                           enum MothnavPhase *out);
 
 #ifdef __cplusplus
 }  // extern "C"

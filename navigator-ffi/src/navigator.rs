@@ -7,12 +7,12 @@ use crate::status::{InitError, MothnavConfigError, MothnavStatus};
 use crate::storage::{self, Slot, fits};
 use crate::vector::{MothnavPhase, MothnavVec3F32, MothnavVec3Q16};
 use core::ffi::c_void;
-use mothnav_navigator::{Fix, Navigator, Scalar, Sense};
+use mothnav_navigator::{Command, Fix, Navigator, Scalar, Sense};
 use rand_xoshiro::Xoshiro128PlusPlus;
 use rand_xoshiro::rand_core::SeedableRng;
 
 /// The navigator's generator, as in the golden run and the firmware.
-type Rng = Xoshiro128PlusPlus;
+pub(crate) type Rng = Xoshiro128PlusPlus;
 
 /// Bytes of storage a `float` navigator needs.
 pub const MOTHNAV_NAVIGATOR_F32_SIZE: usize = 192;
@@ -87,6 +87,94 @@ pub struct MothnavCommandQ16 {
     pub phase: MothnavPhase,
 }
 
+impl From<MothnavSenseF32> for Sense<f32> {
+    #[inline]
+    fn from(s: MothnavSenseF32) -> Self {
+        Self {
+            odor: s.odor,
+            wind: s.wind.into(),
+        }
+    }
+}
+
+impl From<MothnavSenseQ16> for Sense<Fix> {
+    #[inline]
+    fn from(s: MothnavSenseQ16) -> Self {
+        Self {
+            odor: s.odor,
+            wind: s.wind.into(),
+        }
+    }
+}
+
+impl From<Command<f32>> for MothnavCommandF32 {
+    #[inline]
+    fn from(c: Command<f32>) -> Self {
+        Self {
+            velocity: c.velocity.into(),
+            phase: c.phase.into(),
+        }
+    }
+}
+
+impl From<Command<Fix>> for MothnavCommandQ16 {
+    #[inline]
+    fn from(c: Command<Fix>) -> Self {
+        Self {
+            velocity: c.velocity.into(),
+            phase: c.phase.into(),
+        }
+    }
+}
+
+impl From<Sense<f32>> for MothnavSenseF32 {
+    #[inline]
+    fn from(s: Sense<f32>) -> Self {
+        Self {
+            odor: s.odor,
+            wind: s.wind.into(),
+        }
+    }
+}
+
+impl From<MothnavCommandF32> for Command<f32> {
+    #[inline]
+    fn from(c: MothnavCommandF32) -> Self {
+        Self {
+            velocity: c.velocity.into(),
+            phase: c.phase.into(),
+        }
+    }
+}
+
+impl From<Sense<Fix>> for MothnavSenseQ16 {
+    #[inline]
+    fn from(s: Sense<Fix>) -> Self {
+        Self {
+            odor: s.odor,
+            wind: s.wind.into(),
+        }
+    }
+}
+
+impl From<MothnavCommandQ16> for Command<Fix> {
+    #[inline]
+    fn from(c: MothnavCommandQ16) -> Self {
+        Self {
+            velocity: c.velocity.into(),
+            phase: c.phase.into(),
+        }
+    }
+}
+
+/// Validates `c` and builds the navigator it describes (also the pilot's navigator).
+pub(crate) fn from_config<S: Scalar>(
+    c: &MothnavNavigatorConfig,
+) -> Result<Navigator<S, Rng>, InitError> {
+    let rust = c.to_rust()?;
+    Ok(Navigator::new(&rust, c.dt, Rng::seed_from_u64(c.seed))?)
+}
+
 /// Reads and validates `config` and builds the navigator it describes.
 ///
 /// # Safety
@@ -95,9 +183,7 @@ unsafe fn build<S: Scalar>(
     config: *const MothnavNavigatorConfig,
 ) -> Result<Navigator<S, Rng>, InitError> {
     // SAFETY: forwarded contract.
-    let c = unsafe { storage::read(config) }?;
-    let rust = c.to_rust()?;
-    Ok(Navigator::new(&rust, c.dt, Rng::seed_from_u64(c.seed))?)
+    from_config(&unsafe { storage::read(config) }?)
 }
 
 /// Validates `*config` and places a `float` navigator in the Wait phase into `storage`
@@ -162,14 +248,7 @@ pub unsafe extern "C" fn mothnav_navigator_f32_step(
     storage::status(|| {
         // SAFETY: forwarded contract.
         let (nav, out) = unsafe { storage::state_mut_and_out(nav, out) }?;
-        let command = nav.0.step(Sense {
-            odor: sense.odor,
-            wind: sense.wind.into(),
-        });
-        out.write(MothnavCommandF32 {
-            velocity: command.velocity.into(),
-            phase: command.phase.into(),
-        });
+        out.write(nav.0.step(sense.into()).into());
         Ok(())
     })
 }
@@ -188,14 +267,7 @@ pub unsafe extern "C" fn mothnav_navigator_q16_step(
     storage::status(|| {
         // SAFETY: forwarded contract.
         let (nav, out) = unsafe { storage::state_mut_and_out(nav, out) }?;
-        let command = nav.0.step(Sense {
-            odor: sense.odor,
-            wind: sense.wind.into(),
-        });
-        out.write(MothnavCommandQ16 {
-            velocity: command.velocity.into(),
-            phase: command.phase.into(),
-        });
+        out.write(nav.0.step(sense.into()).into());
         Ok(())
     })
 }

@@ -1,6 +1,7 @@
 //! The C ABI called as C calls it: the same commands, velocities and labels as the Rust API
-//! (the oracle: the navigator crate called directly), and a status code, never a panic or a
-//! write, for every bad pointer, bad storage and bad configuration.
+//! (the oracle: the navigator crate called directly), from the three separate calls and from
+//! the pilot's one call a tick, and a status code, never a panic or a write, for every bad
+//! pointer, bad storage and bad configuration.
 #![allow(unsafe_code)] // Calling the `extern "C"` functions under test.
 
 use core::ffi::c_void;
@@ -9,6 +10,7 @@ use mothnav_ffi::config::*;
 use mothnav_ffi::detector::*;
 use mothnav_ffi::follower::*;
 use mothnav_ffi::navigator::*;
+use mothnav_ffi::pilot::*;
 use mothnav_ffi::*;
 use mothnav_navigator::{
     Detector, DetectorConfig, EePhase, Fix, Follower, Navigator, NavigatorConfig, Phase, Preset,
@@ -19,13 +21,16 @@ use rand_xoshiro::rand_core::{RngCore, SeedableRng};
 
 const DT: f32 = 1.0 / 75.0;
 
-/// Caller storage as C declares it: `_Alignas(8) unsigned char buf[256]`.
+/// Bytes in a [`Buf`]: more than any state's published size.
+const BUF_LEN: usize = 512;
+
+/// Caller storage as C declares it: `_Alignas(8) unsigned char buf[512]`.
 #[repr(C, align(8))]
-struct Buf([u8; 256]);
+struct Buf([u8; BUF_LEN]);
 
 impl Buf {
     fn new() -> Box<Self> {
-        Box::new(Buf([0xA5; 256]))
+        Box::new(Buf([0xA5; BUF_LEN]))
     }
     fn ptr(&mut self) -> *mut c_void {
         self.0.as_mut_ptr().cast()
@@ -78,9 +83,76 @@ fn init_nav(
 ) -> (MothnavStatus, *mut MothnavNavigatorF32, MothnavConfigError) {
     let mut err = blank_error();
     let mut out = core::ptr::dangling_mut::<MothnavNavigatorF32>(); // must be overwritten either way
-    // SAFETY: `buf` holds 256 writable bytes ≥ `size`; the other pointers are valid.
+    // SAFETY: `buf` holds 512 writable bytes ≥ `size`; the other pointers are valid.
     let s = unsafe { mothnav_navigator_f32_init(buf.ptr(), size, c, &mut err, &mut out) };
     (s, out, err)
+}
+
+/// The follower's acceleration bound per preset in the random-tick tests, m/s².
+const A_MAX: [f32; 4] = [2.0, 0.5, 8.0, f32::INFINITY];
+
+/// A pilot's entry points in one scalar, so that one helper drives both.
+struct PilotAbi<P, S, T> {
+    size: usize,
+    init: unsafe extern "C" fn(
+        *mut c_void,
+        usize,
+        *const MothnavNavigatorConfig,
+        f32,
+        *const MothnavDetectorConfig,
+        *mut MothnavConfigError,
+        *mut *mut P,
+    ) -> MothnavStatus,
+    tick: unsafe extern "C" fn(*mut P, S, *mut T) -> MothnavStatus,
+    phase: unsafe extern "C" fn(*const P, *mut MothnavPhase) -> MothnavStatus,
+}
+
+const PILOT_F32: PilotAbi<MothnavPilotF32, MothnavSenseF32, MothnavPilotTickF32> = PilotAbi {
+    size: MOTHNAV_PILOT_F32_SIZE,
+    init: mothnav_pilot_f32_init,
+    tick: mothnav_pilot_f32_tick,
+    phase: mothnav_pilot_f32_phase,
+};
+
+const PILOT_Q16: PilotAbi<MothnavPilotQ16, MothnavSenseQ16, MothnavPilotTickQ16> = PilotAbi {
+    size: MOTHNAV_PILOT_Q16_SIZE,
+    init: mothnav_pilot_q16_init,
+    tick: mothnav_pilot_q16_tick,
+    phase: mothnav_pilot_q16_phase,
+};
+
+impl<P, S, T> PilotAbi<P, S, T> {
+    /// A pilot in `buf` that must init; its handle.
+    fn init_ok(
+        &self,
+        buf: &mut Buf,
+        c: &MothnavNavigatorConfig,
+        a_max: f32,
+        dc: &MothnavDetectorConfig,
+    ) -> *mut P {
+        let mut out = null_mut();
+        // SAFETY: `buf` holds 512 ≥ MOTHNAV_PILOT_*_SIZE aligned writable bytes; valid pointers.
+        let s = unsafe { (self.init)(buf.ptr(), self.size, c, a_max, dc, null_mut(), &mut out) };
+        assert_eq!(s, MothnavStatus::Ok);
+        out
+    }
+
+    /// One tick that must succeed, written into uninitialised memory as C declares it; the
+    /// tick and the pilot's phase after it.
+    fn tick_ok(&self, pilot: *mut P, sense: S) -> (T, MothnavPhase) {
+        let mut out = core::mem::MaybeUninit::uninit();
+        let mut phase = core::mem::MaybeUninit::uninit();
+        // SAFETY: a live handle from `init_ok`; the out-pointers are valid for writes and read
+        // only after `Ok`.
+        unsafe {
+            assert_eq!(
+                (self.tick)(pilot, sense, out.as_mut_ptr()),
+                MothnavStatus::Ok
+            );
+            assert_eq!((self.phase)(pilot, phase.as_mut_ptr()), MothnavStatus::Ok);
+            (out.assume_init(), phase.assume_init())
+        }
+    }
 }
 
 fn random_sense(rng: &mut Xoshiro128PlusPlus) -> (bool, [f32; 3]) {
@@ -99,29 +171,33 @@ fn random_sense(rng: &mut Xoshiro128PlusPlus) -> (bool, [f32; 3]) {
     (odor, wind)
 }
 
-/// Every preset, in float: the C entry points give bit-identical commands, velocities and
-/// labels to the Rust API over 2000 ticks of random odor and wind.
+/// Every preset, in float: the C entry points — the three separate calls and the pilot's one
+/// call — give bit-identical commands, velocities and labels to the Rust API over 2000 ticks
+/// of random odor and wind (a different acceleration bound per preset, unbounded included).
 #[test]
 fn float_abi_matches_the_rust_api_bit_for_bit() {
     for p in 0..4u32 {
         let seed = 11 + u64::from(p);
         let c = preset(p, seed);
+        let a_max = A_MAX[p as usize];
         let (mut nb, mut fb, mut db) = (Buf::new(), Buf::new(), Buf::new());
         let (s, nav, _) = init_nav(&mut nb, MOTHNAV_NAVIGATOR_F32_SIZE, &c);
         assert_eq!(s, MothnavStatus::Ok);
         let (mut follower, mut detector) = (null_mut(), null_mut());
         let dc = detector_config();
-        // SAFETY: buffers of 256 aligned bytes; valid config and out-pointers.
+        // SAFETY: buffers of 512 aligned bytes; valid config and out-pointers.
         unsafe {
-            let s = mothnav_follower_f32_init(fb.ptr(), 256, 2.0, DT, null_mut(), &mut follower);
+            let s = mothnav_follower_f32_init(fb.ptr(), 256, a_max, DT, null_mut(), &mut follower);
             assert_eq!(s, MothnavStatus::Ok);
             let s = mothnav_detector_f32_init(db.ptr(), 256, &dc, DT, null_mut(), &mut detector);
             assert_eq!(s, MothnavStatus::Ok);
         }
+        let mut pb = Buf::new();
+        let pilot = PILOT_F32.init_ok(&mut pb, &c, a_max, &dc);
         let cfg = NavigatorConfig::preset(Preset::ALL[p as usize]);
         let mut rnav =
             Navigator::<f32, _>::new(&cfg, DT, Xoshiro128PlusPlus::seed_from_u64(seed)).unwrap();
-        let mut rfol = Follower::<f32>::new(2.0, DT).unwrap();
+        let mut rfol = Follower::<f32>::new(a_max, DT).unwrap();
         let mut rdet = Detector::<f32>::new(&DetectorConfig::default(), DT).unwrap();
         let mut rng = Xoshiro128PlusPlus::seed_from_u64(99);
         for tick in 0..2000 {
@@ -166,6 +242,7 @@ fn float_abi_matches_the_rust_api_bit_for_bit() {
                     MothnavStatus::Ok
                 );
             }
+            let (got, pilot_phase) = PILOT_F32.tick_ok(pilot, sense);
             let bits = |v: Vec3<f32>| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
             let c_bits = |v: MothnavVec3F32| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
             assert_eq!(
@@ -177,6 +254,16 @@ fn float_abi_matches_the_rust_api_bit_for_bit() {
             assert_eq!(Phase::from(phase), want.phase);
             assert_eq!(c_bits(v), bits(want_v), "preset {p} tick {tick}");
             assert_eq!(EePhase::from(label), want_label, "preset {p} tick {tick}");
+            // The pilot's one call gives what the three calls gave, field by field.
+            assert_eq!(
+                c_bits(got.command.velocity),
+                c_bits(cmd.velocity),
+                "{p} {tick}"
+            );
+            assert_eq!(got.command.phase, cmd.phase, "preset {p} tick {tick}");
+            assert_eq!(c_bits(got.velocity), c_bits(v), "preset {p} tick {tick}");
+            assert_eq!(got.label, label, "preset {p} tick {tick}");
+            assert_eq!(pilot_phase, phase, "preset {p} tick {tick}");
         }
     }
 }
@@ -187,22 +274,25 @@ fn q16_abi_matches_the_rust_api_bit_for_bit() {
     for p in 0..4u32 {
         let seed = 21 + u64::from(p);
         let c = preset(p, seed);
+        let a_max = A_MAX[p as usize];
         let (mut nb, mut fb, mut db) = (Buf::new(), Buf::new(), Buf::new());
         let (mut nav, mut follower, mut detector) = (null_mut(), null_mut(), null_mut());
         let dc = detector_config();
-        // SAFETY: buffers of 256 aligned bytes; valid config and out-pointers.
+        // SAFETY: buffers of 512 aligned bytes; valid config and out-pointers.
         unsafe {
             let s = mothnav_navigator_q16_init(nb.ptr(), 256, &c, null_mut(), &mut nav);
             assert_eq!(s, MothnavStatus::Ok);
-            let s = mothnav_follower_q16_init(fb.ptr(), 256, 2.0, DT, null_mut(), &mut follower);
+            let s = mothnav_follower_q16_init(fb.ptr(), 256, a_max, DT, null_mut(), &mut follower);
             assert_eq!(s, MothnavStatus::Ok);
             let s = mothnav_detector_q16_init(db.ptr(), 256, &dc, DT, null_mut(), &mut detector);
             assert_eq!(s, MothnavStatus::Ok);
         }
+        let mut pb = Buf::new();
+        let pilot = PILOT_Q16.init_ok(&mut pb, &c, a_max, &dc);
         let cfg = NavigatorConfig::preset(Preset::ALL[p as usize]);
         let mut rnav =
             Navigator::<Fix, _>::new(&cfg, DT, Xoshiro128PlusPlus::seed_from_u64(seed)).unwrap();
-        let mut rfol = Follower::<Fix>::new(2.0, DT).unwrap();
+        let mut rfol = Follower::<Fix>::new(a_max, DT).unwrap();
         let mut rdet = Detector::<Fix>::new(&DetectorConfig::default(), DT).unwrap();
         let mut rng = Xoshiro128PlusPlus::seed_from_u64(98);
         for tick in 0..2000 {
@@ -236,10 +326,22 @@ fn q16_abi_matches_the_rust_api_bit_for_bit() {
                     MothnavStatus::Ok
                 );
             }
+            let (got, pilot_phase) = PILOT_Q16.tick_ok(pilot, sense);
             assert_eq!(cmd.velocity, want.velocity.into(), "preset {p} tick {tick}");
             assert_eq!(Phase::from(cmd.phase), want.phase, "preset {p} tick {tick}");
             assert_eq!(v, want_v.into(), "preset {p} tick {tick}");
             assert_eq!(EePhase::from(label), want_label, "preset {p} tick {tick}");
+            let want_tick = MothnavPilotTickQ16 {
+                command: cmd,
+                velocity: v,
+                label,
+            };
+            assert_eq!(got, want_tick, "preset {p} tick {tick}");
+            assert_eq!(
+                Phase::from(pilot_phase),
+                want.phase,
+                "preset {p} tick {tick}"
+            );
         }
     }
 }
@@ -258,7 +360,7 @@ fn bad_storage_is_a_status_and_nulls_the_handle() {
     // the published MOTHNAV_NAVIGATOR_F32_ALIGN = 8).
     for offset in [1, 4] {
         let mut out = core::ptr::dangling_mut::<MothnavNavigatorF32>();
-        // SAFETY: `buf` has 256 − offset ≥ 192 writable bytes after `offset`.
+        // SAFETY: `buf` has 512 − offset ≥ 200 writable bytes after `offset`.
         let s = unsafe {
             let p = buf.ptr().cast::<u8>().add(offset).cast();
             mothnav_navigator_f32_init(p, 200, &c, null_mut(), &mut out)
@@ -486,4 +588,195 @@ fn preset_round_trips_through_the_c_struct() {
         assert_eq!((c.dt, c.seed), (DT, 5));
         assert_eq!(c.to_rust().ok(), Some(NavigatorConfig::preset(p)), "{p}");
     }
+}
+
+/// The pilot's init reports bad storage and pointers as every init does (null, then
+/// misaligned, then too small; the handle set to NULL, nothing written), and its tick and
+/// phase report bad handles and out-pointers as every step does (the handle's fault first,
+/// null before misaligned), change nothing and leave the out-struct untouched; in both scalars.
+#[test]
+fn pilot_bad_storage_and_pointers_are_statuses() {
+    let sense_f32 = MothnavSenseF32 {
+        odor: true,
+        wind: MothnavVec3F32 {
+            x: 0.25,
+            y: 0.0,
+            z: 0.0,
+        },
+    };
+    let sense_q16 = MothnavSenseQ16 {
+        odor: true,
+        wind: Vec3::<Fix>::from_f32(0.25, 0.0, 0.0).into(),
+    };
+    check_pilot_pointers(&PILOT_F32, sense_f32);
+    check_pilot_pointers(&PILOT_Q16, sense_q16);
+}
+
+fn check_pilot_pointers<P, S: Copy, T>(abi: &PilotAbi<P, S, T>, sense: S) {
+    let c = preset(MOTHNAV_PRESET_LIBERZON, 3);
+    let dc = detector_config();
+    let mut buf = Buf::new();
+    let init = |storage: *mut c_void, size, c: *const _, dc: *const _, out: *mut *mut P| {
+        // SAFETY: `storage` is null or points into `buf` with `size` writable bytes after it;
+        // the other pointers are null or valid.
+        unsafe { (abi.init)(storage, size, c, 2.0, dc, null_mut(), out) }
+    };
+    let mut out = core::ptr::dangling_mut::<P>();
+    let s = init(null_mut(), BUF_LEN, &c, &dc, &mut out);
+    assert_eq!((s, out), (MothnavStatus::NullPointer, null_mut()));
+    // 1 and 4 bytes past an 8-aligned address (MOTHNAV_PILOT_*_ALIGN = 8).
+    for offset in [1, 4] {
+        let mut out = core::ptr::dangling_mut::<P>();
+        // SAFETY: `offset` < 512, inside `buf`.
+        let p = unsafe { buf.ptr().cast::<u8>().add(offset).cast() };
+        let s = init(p, BUF_LEN - offset, &c, &dc, &mut out);
+        assert_eq!(
+            (s, out),
+            (MothnavStatus::Misaligned, null_mut()),
+            "{offset}"
+        );
+    }
+    let mut out = core::ptr::dangling_mut::<P>();
+    let s = init(buf.ptr(), abi.size - 1, &c, &dc, &mut out);
+    assert_eq!((s, out), (MothnavStatus::StorageTooSmall, null_mut()));
+    let mut out = core::ptr::dangling_mut::<P>();
+    let s = init(buf.ptr(), BUF_LEN, null(), &dc, &mut out);
+    assert_eq!((s, out), (MothnavStatus::NullPointer, null_mut()));
+    let mut out = core::ptr::dangling_mut::<P>();
+    let s = init(buf.ptr(), BUF_LEN, &c, null(), &mut out);
+    assert_eq!((s, out), (MothnavStatus::NullPointer, null_mut()));
+    let s = init(buf.ptr(), BUF_LEN, &c, &dc, null_mut());
+    assert_eq!(s, MothnavStatus::NullPointer);
+    assert!(
+        buf.0.iter().all(|&b| b == 0xA5),
+        "nothing written on failure"
+    );
+    let pilot = abi.init_ok(&mut buf, &c, 2.0, &dc);
+    assert_eq!(pilot.cast(), buf.ptr(), "the handle points at the storage");
+
+    let mut out_buf = Buf::new();
+    let good_out = out_buf.ptr().cast::<T>();
+    // SAFETY: offsets inside live allocations; the functions check every pointer first.
+    unsafe {
+        let bad_pilot = pilot.cast::<u8>().add(1).cast::<P>();
+        let bad_out = out_buf.ptr().cast::<u8>().add(1).cast::<T>();
+        let cases: [(*mut P, *mut T, MothnavStatus); 6] = [
+            (null_mut(), good_out, MothnavStatus::NullPointer),
+            (pilot, null_mut(), MothnavStatus::NullPointer),
+            (bad_pilot, good_out, MothnavStatus::Misaligned),
+            (pilot, bad_out, MothnavStatus::Misaligned),
+            (bad_pilot, null_mut(), MothnavStatus::Misaligned),
+            (null_mut(), bad_out, MothnavStatus::NullPointer),
+        ];
+        for (i, (p, o, want)) in cases.into_iter().enumerate() {
+            assert_eq!((abi.tick)(p, sense, o), want, "case {i}");
+        }
+        assert!(out_buf.0.iter().all(|&b| b == 0xA5), "out untouched");
+        let mut phase = MothnavPhase::Explore;
+        assert_eq!((abi.phase)(pilot, &mut phase), MothnavStatus::Ok);
+        assert_eq!(phase, MothnavPhase::Wait, "the failed ticks did not run");
+        assert_eq!((abi.phase)(null(), &mut phase), MothnavStatus::NullPointer);
+        assert_eq!((abi.phase)(pilot, null_mut()), MothnavStatus::NullPointer);
+        let bad_phase = (&raw mut phase).cast::<u8>().add(1).cast();
+        assert_eq!((abi.phase)(pilot, bad_phase), MothnavStatus::Misaligned);
+    }
+    // The first good tick sees odor: the navigator surges.
+    let (_, phase) = abi.tick_ok(pilot, sense);
+    assert_eq!(phase, MothnavPhase::Exploit);
+}
+
+/// An invalid navigator configuration, acceleration bound or detector configuration is refused
+/// at the pilot's init naming the field, checked in that order; the follower and the detector
+/// run at the navigator's `dt`, so bounds that depend on it move with it.
+#[test]
+fn pilot_configuration_errors_name_the_field() {
+    let base = preset(MOTHNAV_PRESET_LIBERZON, 1);
+    let dbase = detector_config();
+    type Edit = fn(&mut MothnavNavigatorConfig, &mut f32, &mut MothnavDetectorConfig);
+    let cases: [(Edit, &str); 11] = [
+        (|c, _, _| c.dt = 0.0, "dt"),
+        (|c, _, _| c.surge_mode = 7, "surge_mode"),
+        (|c, _, _| c.speed = f32::NAN, "speed"),
+        (|_, a, _| *a = 0.0, "a_max"),
+        (|_, a, _| *a = f32::NAN, "a_max"),
+        (|_, _, d| d.tau = 0.0, "tau"),
+        (|_, _, d| d.upwind = MothnavVec3F32::default(), "upwind"),
+        (|_, _, d| d.explore_below = 0.9, "explore_below"),
+        // Both wrong: the navigator's field is named, then the follower's.
+        (
+            |c, a, _| {
+                c.speed = -1.0;
+                *a = 0.0;
+            },
+            "speed",
+        ),
+        (
+            |_, a, d| {
+                *a = -1.0;
+                d.tau = 0.0;
+            },
+            "a_max",
+        ),
+        // 5000 m/s² is at most 100 m/s a tick at dt = 1/75 s (66.7) but not at 1/20 s (250).
+        (
+            |c, a, _| {
+                *a = 5000.0;
+                c.dt = 0.05;
+            },
+            "a_max",
+        ),
+    ];
+    for (scalar, q16) in [("f32", false), ("q16", true)] {
+        for (edit, field) in cases {
+            let (mut c, mut a_max, mut dc) = (base, 2.0, dbase);
+            edit(&mut c, &mut a_max, &mut dc);
+            let mut buf = Buf::new();
+            let mut err = blank_error();
+            let s = if q16 {
+                let mut out = core::ptr::dangling_mut();
+                // SAFETY: valid storage and pointers.
+                let s = unsafe {
+                    let size = MOTHNAV_PILOT_Q16_SIZE;
+                    mothnav_pilot_q16_init(buf.ptr(), size, &c, a_max, &dc, &mut err, &mut out)
+                };
+                assert!(out.is_null(), "{scalar} {field}");
+                s
+            } else {
+                let mut out = core::ptr::dangling_mut();
+                // SAFETY: valid storage and pointers.
+                let s = unsafe {
+                    let size = MOTHNAV_PILOT_F32_SIZE;
+                    mothnav_pilot_f32_init(buf.ptr(), size, &c, a_max, &dc, &mut err, &mut out)
+                };
+                assert!(out.is_null(), "{scalar} {field}");
+                s
+            };
+            assert_eq!(s, MothnavStatus::InvalidConfig, "{scalar} {field}");
+            let (parameter, reason) = describe(&err);
+            assert_eq!(parameter, field, "{scalar}");
+            assert!(!reason.is_empty());
+            assert!(buf.0.iter().all(|&b| b == 0xA5), "nothing placed: {field}");
+        }
+    }
+    // The detector's dwell bound is in ticks of the navigator's dt: 800 s is 60,000 ticks at
+    // 1/75 s (under 65,535) but 80,000 at 1/100 s.
+    let mut dc = dbase;
+    dc.min_dwell = 800.0;
+    PILOT_F32.init_ok(&mut Buf::new(), &base, 2.0, &dc);
+    let mut c = base;
+    c.dt = 0.01;
+    let mut err = blank_error();
+    let mut out = null_mut();
+    // SAFETY: valid storage and pointers.
+    let s = unsafe {
+        let size = MOTHNAV_PILOT_F32_SIZE;
+        mothnav_pilot_f32_init(Buf::new().ptr(), size, &c, 2.0, &dc, &mut err, &mut out)
+    };
+    assert_eq!(
+        (s, describe(&err).0),
+        (MothnavStatus::InvalidConfig, "min_dwell")
+    );
+    // ... and the same dt with a feasible dwell is fine.
+    dc.min_dwell = 0.1;
+    PILOT_F32.init_ok(&mut Buf::new(), &c, 2.0, &dc);
 }

@@ -1,0 +1,279 @@
+//! The pilot: a navigator, a bounded-acceleration follower and an online detector in one
+//! caller storage, run together by one call per control tick — what firmware does every tick
+//! (the navigator's command to the follower, the velocity actually flown to the detector).
+//!
+//! The same arithmetic as the three separate calls (`mothnav_navigator_*_step`,
+//! `mothnav_follower_*_step`, `mothnav_detector_*_push`), in one function: one frame, one
+//! pointer check and no inputs and outputs passed between calls through memory, which is what
+//! the separate calls spend beyond the work itself on a microcontroller.
+#![allow(unsafe_code)] // `#[unsafe(no_mangle)]` on the exported functions.
+
+use crate::config::{MothnavDetectorConfig, MothnavNavigatorConfig};
+use crate::navigator::{
+    self, MothnavCommandF32, MothnavCommandQ16, MothnavSenseF32, MothnavSenseQ16, Rng,
+};
+use crate::status::{InitError, MothnavConfigError, MothnavStatus};
+use crate::storage::{self, Slot, fits};
+use crate::vector::{MothnavEePhase, MothnavPhase, MothnavVec3F32, MothnavVec3Q16};
+use core::ffi::c_void;
+use mothnav_navigator::{
+    Command, Detector, EePhase, Fix, Follower, Navigator, Scalar, Sense, Vec3,
+};
+
+/// Bytes of storage a `float` pilot needs (those of its three parts together).
+pub const MOTHNAV_PILOT_F32_SIZE: usize = 288;
+/// Alignment of a `float` pilot's storage, bytes.
+pub const MOTHNAV_PILOT_F32_ALIGN: usize = 8;
+/// Bytes of storage a Q16.16 pilot needs (those of its three parts together).
+pub const MOTHNAV_PILOT_Q16_SIZE: usize = 288;
+/// Alignment of a Q16.16 pilot's storage, bytes.
+pub const MOTHNAV_PILOT_Q16_ALIGN: usize = 8;
+
+/// Navigator + follower + detector, in either scalar.
+struct Pilot<S: Scalar> {
+    navigator: Navigator<S, Rng>,
+    follower: Follower<S>,
+    detector: Detector<S>,
+}
+
+/// What one tick of a [`Pilot`] gives, before conversion to the C struct.
+struct Tick<S> {
+    command: Command<S>,
+    velocity: Vec3<S>,
+    label: EePhase,
+}
+
+impl<S: Scalar> Pilot<S> {
+    /// Reads both configurations, then validates them (navigator, `a_max`, detector, in that
+    /// order); the follower and the detector run at the navigator's `dt`.
+    ///
+    /// # Safety
+    /// `config` and `detector` must each be null or valid for reads of their struct.
+    unsafe fn build(
+        config: *const MothnavNavigatorConfig,
+        a_max: f32,
+        detector: *const MothnavDetectorConfig,
+    ) -> Result<Self, InitError> {
+        // SAFETY: forwarded contract.
+        let (config, detector) = unsafe { (storage::read(config)?, storage::read(detector)?) };
+        Ok(Self {
+            navigator: navigator::from_config(&config)?,
+            follower: Follower::new(a_max, config.dt)?,
+            detector: Detector::new(&detector.into(), config.dt)?,
+        })
+    }
+
+    /// One control tick: the navigator's command, the follower's velocity toward it, and the
+    /// detector's label of that velocity.
+    #[inline(always)]
+    fn tick(&mut self, sense: Sense<S>) -> Tick<S> {
+        let command = self.navigator.step(sense);
+        let velocity = self.follower.step(command.velocity);
+        let label = self.detector.push(velocity);
+        Tick {
+            command,
+            velocity,
+            label,
+        }
+    }
+}
+
+/// A `float` pilot in caller storage (opaque; a handle from `mothnav_pilot_f32_init`).
+pub struct MothnavPilotF32(Pilot<f32>);
+/// A Q16.16 pilot in caller storage (opaque; a handle from `mothnav_pilot_q16_init`).
+pub struct MothnavPilotQ16(Pilot<Fix>);
+
+impl Slot for MothnavPilotF32 {
+    const SIZE: usize = MOTHNAV_PILOT_F32_SIZE;
+    const ALIGN: usize = MOTHNAV_PILOT_F32_ALIGN;
+}
+impl Slot for MothnavPilotQ16 {
+    const SIZE: usize = MOTHNAV_PILOT_Q16_SIZE;
+    const ALIGN: usize = MOTHNAV_PILOT_Q16_ALIGN;
+}
+const _: () = assert!(fits::<MothnavPilotF32>(
+    MOTHNAV_PILOT_F32_SIZE,
+    MOTHNAV_PILOT_F32_ALIGN
+));
+const _: () = assert!(fits::<MothnavPilotQ16>(
+    MOTHNAV_PILOT_Q16_SIZE,
+    MOTHNAV_PILOT_Q16_ALIGN
+));
+
+/// One tick of a pilot's output, `float`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MothnavPilotTickF32 {
+    /// The navigator's command: desired ground velocity (m/s) and its phase.
+    pub command: MothnavCommandF32,
+    /// The velocity flown: the follower's step toward the command, m/s.
+    pub velocity: MothnavVec3F32,
+    /// The detector's label of the velocity flown.
+    pub label: MothnavEePhase,
+}
+
+/// One tick of a pilot's output, Q16.16.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MothnavPilotTickQ16 {
+    /// The navigator's command: desired ground velocity (m/s in Q16.16) and its phase.
+    pub command: MothnavCommandQ16,
+    /// The velocity flown: the follower's step toward the command, m/s in Q16.16.
+    pub velocity: MothnavVec3Q16,
+    /// The detector's label of the velocity flown.
+    pub label: MothnavEePhase,
+}
+
+impl From<Tick<f32>> for MothnavPilotTickF32 {
+    #[inline]
+    fn from(t: Tick<f32>) -> Self {
+        Self {
+            command: t.command.into(),
+            velocity: t.velocity.into(),
+            label: t.label.into(),
+        }
+    }
+}
+
+impl From<Tick<Fix>> for MothnavPilotTickQ16 {
+    #[inline]
+    fn from(t: Tick<Fix>) -> Self {
+        Self {
+            command: t.command.into(),
+            velocity: t.velocity.into(),
+            label: t.label.into(),
+        }
+    }
+}
+
+/// Validates `*config` (the navigator, whose `dt` is also the follower's and the detector's
+/// control period), `a_max` (the follower's acceleration bound, m/s², `> 0`, `INFINITY` for
+/// none) and `*detector`, and places a `float` pilot into `storage` (`size` bytes, at least
+/// `MOTHNAV_PILOT_F32_SIZE`, aligned to `MOTHNAV_PILOT_F32_ALIGN`): a navigator in the Wait
+/// phase, a follower at rest, a detector in Explore. On success `*out` is the handle. An invalid
+/// configuration returns `MOTHNAV_STATUS_INVALID_CONFIG` and, if `error` is not null, names the
+/// field (of `MothnavNavigatorConfig`, `a_max`, or of `MothnavDetectorConfig`: no two share a
+/// name) and the reason.
+///
+/// # Safety
+/// `storage` must be null or valid for writes of `size` bytes and used only through the handle
+/// afterwards; `config` and `detector` null or readable; `error` and `out` null or writable.
+#[unsafe(no_mangle)]
+#[inline(never)]
+pub unsafe extern "C" fn mothnav_pilot_f32_init(
+    storage: *mut c_void,
+    size: usize,
+    config: *const MothnavNavigatorConfig,
+    a_max: f32,
+    detector: *const MothnavDetectorConfig,
+    error: *mut MothnavConfigError,
+    out: *mut *mut MothnavPilotF32,
+) -> MothnavStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        storage::init(storage, size, error, out, || {
+            Pilot::build(config, a_max, detector).map(MothnavPilotF32)
+        })
+    }
+}
+
+/// As `mothnav_pilot_f32_init`, for a Q16.16 pilot (`MOTHNAV_PILOT_Q16_*`). The configurations
+/// are the same `float` structs: validated and converted once.
+///
+/// # Safety
+/// As `mothnav_pilot_f32_init`.
+#[unsafe(no_mangle)]
+#[inline(never)]
+pub unsafe extern "C" fn mothnav_pilot_q16_init(
+    storage: *mut c_void,
+    size: usize,
+    config: *const MothnavNavigatorConfig,
+    a_max: f32,
+    detector: *const MothnavDetectorConfig,
+    error: *mut MothnavConfigError,
+    out: *mut *mut MothnavPilotQ16,
+) -> MothnavStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        storage::init(storage, size, error, out, || {
+            Pilot::build(config, a_max, detector).map(MothnavPilotQ16)
+        })
+    }
+}
+
+/// One control tick: reads `sense`, steps the navigator, the follower toward its command and
+/// the detector on the follower's velocity, and writes all three results to `*out` — the same
+/// values as `mothnav_navigator_f32_step`, `mothnav_follower_f32_step` and
+/// `mothnav_detector_f32_push` called in turn.
+///
+/// # Safety
+/// `pilot` must be null or a handle from `mothnav_pilot_f32_init` whose storage is still valid,
+/// not used concurrently; `out` null or writable.
+#[unsafe(no_mangle)]
+#[inline(never)]
+pub unsafe extern "C" fn mothnav_pilot_f32_tick(
+    pilot: *mut MothnavPilotF32,
+    sense: MothnavSenseF32,
+    out: *mut MothnavPilotTickF32,
+) -> MothnavStatus {
+    storage::status(|| {
+        // SAFETY: forwarded contract.
+        let (p, out) = unsafe { storage::state_mut_and_out(pilot, out) }?;
+        out.write(p.0.tick(sense.into()).into());
+        Ok(())
+    })
+}
+
+/// One control tick of a Q16.16 pilot (see `mothnav_pilot_f32_tick`).
+///
+/// # Safety
+/// As `mothnav_pilot_f32_tick`, with a handle from `mothnav_pilot_q16_init`.
+#[unsafe(no_mangle)]
+#[inline(never)]
+pub unsafe extern "C" fn mothnav_pilot_q16_tick(
+    pilot: *mut MothnavPilotQ16,
+    sense: MothnavSenseQ16,
+    out: *mut MothnavPilotTickQ16,
+) -> MothnavStatus {
+    storage::status(|| {
+        // SAFETY: forwarded contract.
+        let (p, out) = unsafe { storage::state_mut_and_out(pilot, out) }?;
+        out.write(p.0.tick(sense.into()).into());
+        Ok(())
+    })
+}
+
+/// The navigator phase of the last tick (`MOTHNAV_PHASE_WAIT` before the first).
+///
+/// # Safety
+/// `pilot` must be null or a handle from `mothnav_pilot_f32_init` whose storage is still valid;
+/// `out` null or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn mothnav_pilot_f32_phase(
+    pilot: *const MothnavPilotF32,
+    out: *mut MothnavPhase,
+) -> MothnavStatus {
+    storage::status(|| {
+        // SAFETY: forwarded contract.
+        let (p, out) = unsafe { storage::state_ref_and_out(pilot, out) }?;
+        out.write(p.0.navigator.phase().into());
+        Ok(())
+    })
+}
+
+/// The navigator phase of the last tick of a Q16.16 pilot.
+///
+/// # Safety
+/// As `mothnav_pilot_f32_phase`, with a handle from `mothnav_pilot_q16_init`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn mothnav_pilot_q16_phase(
+    pilot: *const MothnavPilotQ16,
+    out: *mut MothnavPhase,
+) -> MothnavStatus {
+    storage::status(|| {
+        // SAFETY: forwarded contract.
+        let (p, out) = unsafe { storage::state_ref_and_out(pilot, out) }?;
+        out.write(p.0.navigator.phase().into());
+        Ok(())
+    })
+}
