@@ -3,13 +3,15 @@
 # Q16.16), each once through the Rust API and once through the C ABI (`c-abi`: navigator-ffi's
 # `extern "C"` functions, target names ending in `-c`), runs each under QEMU on the golden sensor
 # trace (tests/golden/, written and checked by `cargo test --test golden`), and prints one
-# `target=… steps=… instructions_per_step=…` line per build, plus `c_abi target=… ratio=…` (C
-# entry point over Rust path, bar ≤ 1.10; checked like issue 7's bars on M0 Q16.16 and RV32 f32,
-# where it is met, and only reported on M4F f32 and RV32 Q16.16). Then checks that every build links with `panic-never`
-# and prints the flash/RAM of each image (`llvm-size`, or GNU `size`). Fails on any missing tool, build error,
-# golden mismatch or panic path. The bars (issue 7: ≤ 400 instructions per tick on M4F f32,
-# ≤ 1500 on M0 fixed, ≤ 16 KiB flash per image) are checked and a miss is printed as
-# `BAR MISSED`; it fails the script only with FIRMWARE_ENFORCE_BARS=1.
+# `target=… steps=… instructions_per_step=…` line per build, plus `c_abi target=… ratio=…`: the
+# C entry point (the pilot's one `mothnav_pilot_*_tick` call a tick) over the Rust path, bar
+# ≤ 1.10, checked like issue 7's bars on M0 Q16.16, RV32 f32 and RV32 Q16.16, where it is met,
+# and only reported on M4F f32; `ratio_separate` is the same for the three separate calls
+# (navigator, follower, detector), reported. Then checks that every build links with
+# `panic-never` and prints the flash/RAM of each image (`llvm-size`, or GNU `size`). Fails on any
+# missing tool, build error, golden mismatch or panic path. The bars (issue 7: ≤ 400
+# instructions per tick on M4F f32, ≤ 1500 on M0 fixed, ≤ 16 KiB flash per image) are checked
+# and a miss is printed as `BAR MISSED`; it fails the script only with FIRMWARE_ENFORCE_BARS=1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -95,24 +97,28 @@ for v in "${variants[@]}"; do
     esac
     if [[ $feats == *c-abi* ]]; then
         # Bar (issue 12): the C entry point within 10 % of the Rust path on the same core. The
-        # C-ABI image also times the Rust API with its configuration hidden from the optimiser
-        # (`rust_opaque_per_step`), as the C entry points necessarily see it; the Rust-path
-        # build before it folds the constant golden configuration into the step.
+        # C-ABI image times three replays: the Rust API with its configuration hidden from the
+        # optimiser (`rust_opaque_per_step`), as the C entry points necessarily see it (the
+        # Rust-path build before it folds the constant golden configuration into the step);
+        # the three separate C calls (`c_separate_per_step`); and the pilot's one call
+        # (`instructions_per_step`), on which the bar is checked.
         bar=""
         opaque=$(sed -n 's/.*rust_opaque_per_step=\([0-9.]*\).*/\1/p' <<<"$line")
+        separate=$(sed -n 's/.*c_separate_per_step=\([0-9.]*\).*/\1/p' <<<"$line")
         ratio=$(awk -v c="$ips" -v r="$opaque" 'BEGIN { printf "%.3f", c / r }')
+        ratio_separate=$(awk -v c="$separate" -v r="$opaque" 'BEGIN { printf "%.3f", c / r }')
         ratio_const=$(awk -v c="$ips" -v r="$rust_ips" 'BEGIN { printf "%.3f", c / r }')
-        echo "c_abi target=$t features=\"$feats\" c_entry=$ips rust_opaque=$opaque ratio=$ratio rust_constant_config=$rust_ips ratio_constant_config=$ratio_const"
+        echo "c_abi target=$t features=\"$feats\" c_entry=$ips c_separate=$separate rust_opaque=$opaque ratio=$ratio ratio_separate=$ratio_separate rust_constant_config=$rust_ips ratio_constant_config=$ratio_const"
         if ! awk -v x="$ratio" 'BEGIN { exit !(x <= 1.10) }'; then
             case "$t $feats" in
-                # Met, so enforced: M0 Q16.16 and RV32 f32.
-                "thumbv6m-none-eabi fixed c-abi" | "riscv32imc-unknown-none-elf c-abi")
+                # Not met, reported only: M4F f32 (one C call's frame, pointer checks, the sense
+                # struct through core registers and the result through memory; see README).
+                "thumbv7em-none-eabihf c-abi")
+                    say "BAR MISSED (reported, not enforced; see README): $t ($feats): C entry point $ips instructions per step, $ratio x the Rust API's $opaque" ;;
+                # Met, so enforced: M0 Q16.16, RV32 f32 and RV32 Q16.16.
+                *)
                     say "BAR MISSED: $t ($feats): C entry point $ips instructions per step, $ratio x the Rust API's $opaque, bar 1.10"
                     [[ ${FIRMWARE_ENFORCE_BARS:-0} == 1 ]] && status=1 ;;
-                # Not met, reported only: M4F f32 and RV32 Q16.16 (three calls' frames and
-                # pointer checks per tick; see README).
-                *)
-                    say "BAR MISSED (reported, not enforced; see README): $t ($feats): C entry point $ips instructions per step, $ratio x the Rust API's $opaque" ;;
             esac
         fi
     else

@@ -3,8 +3,12 @@
 //!
 //! Targets (runners in `.cargo/config.toml`): Cortex-M4F `thumbv7em-none-eabihf` in `f32`,
 //! Cortex-M0 `thumbv6m-none-eabi` with `--features fixed`, RV32IMC `riscv32imc-unknown-none-elf`
-//! in soft-float `f32` or Q16.16 (`--features fixed`). With `--features c-abi` the tick goes through
-//! the C ABI (`navigator-ffi`'s `extern "C"` functions) instead of the Rust API. On success it prints `target=<name> steps=<n> instructions_per_step=<x>`
+//! in soft-float `f32` or Q16.16 (`--features fixed`). With `--features c-abi` the tick goes
+//! through the C ABI (`navigator-ffi`'s `extern "C"` functions) instead of the Rust API: the
+//! combined `mothnav_pilot_*_tick`, and for comparison the three separate calls and the Rust API
+//! with its configuration hidden from the optimiser. On success it prints `target=<name>
+//! steps=<n> instructions_per_step=<x>` (with `c-abi`: the combined entry point's, then
+//! `c_separate_per_step=<x> rust_opaque_per_step=<x>`)
 //! and exits 0 through semihosting; on a mismatch it prints the tick and exits 1.
 #![no_std]
 #![no_main]
@@ -92,11 +96,19 @@ fn replay_rust_opaque(counter: &mut platform::Counter) -> Result<(u32, u64), Fai
     replay(counter, |sense| Some(pilot.tick(sense)))
 }
 
-/// Through the C ABI's `extern "C"` functions.
+/// Through the C ABI's three separate `extern "C"` functions (navigator, follower, detector).
 #[cfg(feature = "c-abi")]
-fn replay_c(counter: &mut platform::Counter) -> Result<(u32, u64), Failure> {
+fn replay_c_separate(counter: &mut platform::Counter) -> Result<(u32, u64), Failure> {
     let mut storage = c_pilot::Storage::new();
-    let mut pilot = c_pilot::Pilot::<S>::golden(&mut storage).ok_or(Failure::BadFile)?;
+    let mut pilot = c_pilot::Separate::<S>::golden(&mut storage).ok_or(Failure::BadFile)?;
+    replay(counter, |sense| pilot.tick(sense))
+}
+
+/// Through the C ABI's combined per-tick `extern "C"` function (`mothnav_pilot_*_tick`).
+#[cfg(feature = "c-abi")]
+fn replay_c_combined(counter: &mut platform::Counter) -> Result<(u32, u64), Failure> {
+    let mut storage = c_pilot::PilotStorage::new();
+    let mut pilot = c_pilot::Combined::<S>::golden(&mut storage).ok_or(Failure::BadFile)?;
     replay(counter, |sense| pilot.tick(sense))
 }
 
@@ -133,24 +145,31 @@ fn decimal(mut v: u32, buf: &mut [u8; 10]) -> &[u8] {
 }
 
 /// Entry point, called by the platform's reset handler. Without `c-abi` it runs the Rust API;
-/// with it, the C entry points and, for comparison, the Rust API with an opaque configuration.
+/// with it, the combined C entry point (`instructions_per_step`) and, for comparison, the three
+/// separate C entry points and the Rust API with an opaque configuration.
 fn main() -> ! {
     let mut buf = [0u8; 10];
     let mut counter = platform::Counter::start();
     #[cfg(not(feature = "c-abi"))]
-    let result = replay_rust(&mut counter).map(|(ticks, n)| (ticks, n, 0));
+    let result = replay_rust(&mut counter).map(|(ticks, n)| (ticks, n, [0; 2]));
     #[cfg(feature = "c-abi")]
-    let result = replay_rust_opaque(&mut counter)
-        .and_then(|(_, rust)| replay_c(&mut counter).map(|(ticks, c)| (ticks, c, rust)));
+    let result = replay_rust_opaque(&mut counter).and_then(|(_, rust)| {
+        let (_, separate) = replay_c_separate(&mut counter)?;
+        let (ticks, combined) = replay_c_combined(&mut counter)?;
+        Ok((ticks, combined, [separate, rust]))
+    });
     match result {
-        Ok((ticks, instructions, _rust_opaque)) => {
+        Ok((ticks, instructions, _baselines)) => {
             platform::write(b"target=");
             platform::write(platform::NAME.as_bytes());
             platform::write(b" steps=");
             platform::write(decimal(ticks, &mut buf));
             write_per_tick(b"instructions_per_step", ticks, instructions);
             #[cfg(feature = "c-abi")]
-            write_per_tick(b"rust_opaque_per_step", ticks, _rust_opaque);
+            {
+                write_per_tick(b"c_separate_per_step", ticks, _baselines[0]);
+                write_per_tick(b"rust_opaque_per_step", ticks, _baselines[1]);
+            }
             platform::write(b"\n");
             platform::exit(true)
         }
