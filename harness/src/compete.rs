@@ -19,8 +19,8 @@ use crate::table::{Column, Digits, Kind, Schema, Table, Values};
 use mothnav_navigator::Preset;
 use std::fmt::Write as _;
 
-/// Default meander amplitudes (wind turbulence intensities): a calm 3 %, the 10 % of the
-/// default tunnel (`WindConfig::default`) and two more turbulent flows.
+/// Default meander amplitudes (wind turbulence intensities): a calm 3 %, pompy's 10 %, 20 %,
+/// and the calibrated default tunnel's 30 % (`WindConfig::default`).
 pub const DEFAULT_MEANDERS: [f64; 4] = [0.03, 0.1, 0.2, 0.3];
 
 /// Most flights per competition cell.
