@@ -8,15 +8,8 @@ import pyarrow.csv as pacsv
 import pytest
 
 import mothnav
+from conftest import INSIDE_PLUME as SHORT
 from conftest import read_cli_csv
-
-# A 5 s warm-up carries the puffs about 1.25 m downwind, so the release is at 0.6 m, inside the
-# plume, where the 3 s flights detect odor and both surge and cast (at the default 2 m they would
-# only wait, leaving the EER nothing to measure).
-SHORT = (
-    "[puffs]\nwarmup = 5.0\n\n"
-    "[flight]\ntime_limit = 3.0\nflights_per_plume = 2\nrelease = [0.6, 0.0, 0.0]\n"
-)
 
 
 @pytest.fixture(scope="module")

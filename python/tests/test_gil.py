@@ -17,17 +17,12 @@ import numpy as np
 import pytest
 
 import mothnav
-
-# As in test_analysis.py: a release inside the warm plume, so that flights surge and cast.
-SHORT = (
-    "[puffs]\nwarmup = 5.0\n\n"
-    "[flight]\ntime_limit = 3.0\nflights_per_plume = 2\nrelease = [0.6, 0.0, 0.0]\n"
-)
+from conftest import INSIDE_PLUME
 
 
 @pytest.fixture(scope="module")
 def scenario():
-    return mothnav.Scenario.from_toml(SHORT)
+    return mothnav.Scenario.from_toml(INSIDE_PLUME)
 
 
 @pytest.fixture(scope="module")
@@ -61,32 +56,37 @@ def seen_share(call) -> float:
     return seen / span[0]
 
 
-def long_calls():
+@pytest.fixture(scope="module")
+def ticks():
+    """Sensor input for the per-tick kernels: odor every 97th of 2 million ticks, steady wind."""
     n = 2_000_000
     odor = np.zeros(n, dtype=bool)
     odor[::97] = True
-    wind = np.tile([0.25, 0.0, 0.0], (n, 1))
-    return {
-        "simulate": lambda s, t: mothnav.simulate(s, "disturbed", 48, 1),
-        "segment": lambda s, t: mothnav.segment(t),
-        "eer": lambda s, t: [mothnav.eer(None, t, condition="disturbed") for _ in range(3)],
-        "fit": lambda s, t: mothnav.fit(
-            t.drop_columns(["phase"]).filter(np.isin(t["flight"], [0, 1])),
-            runs=3, seed=2, scenario=s,
-        ),
-        "plume_stats": lambda s, t: mothnav.plume_stats(s, "undisturbed", 30.0, 1),
-        # The native kernels: the wrappers' mapping of codes to phase names runs in Python.
-        "Navigator.run": lambda s, t: mothnav.Navigator("liberzon", 1 / 75, 3)._inner.run(odor, wind),
-        "Navigator.run q16": lambda s, t: mothnav.Navigator(
-            "liberzon", 1 / 75, 3, scalar="q16"
-        )._inner.run(odor, wind),
-        "Follower.run": lambda s, t: mothnav.Follower(2.0, 1 / 75)._inner.run(wind),
-        "Detector.run": lambda s, t: mothnav.Detector(1 / 75)._inner.run(wind),
-    }
+    return odor, np.tile([0.25, 0.0, 0.0], (n, 1))
 
 
-@pytest.mark.parametrize("name", list(long_calls()))
-def test_long_calls_release_the_gil(scenario, tracks, name):
-    call = long_calls()[name]
-    share = seen_share(lambda: call(scenario, tracks))
+# Each call takes the scenario, the tracks and the ticks.
+LONG_CALLS = {
+    "simulate": lambda s, t, k: mothnav.simulate(s, "disturbed", 48, 1),
+    "segment": lambda s, t, k: mothnav.segment(t),
+    "eer": lambda s, t, k: [mothnav.eer(None, t, condition="disturbed") for _ in range(3)],
+    "fit": lambda s, t, k: mothnav.fit(
+        t.drop_columns(["phase"]).filter(np.isin(t["flight"], [0, 1])),
+        runs=3, seed=2, scenario=s,
+    ),
+    "plume_stats": lambda s, t, k: mothnav.plume_stats(s, "undisturbed", 30.0, 1),
+    # The native kernels: the wrappers' mapping of codes to phase names runs in Python.
+    "Navigator.run": lambda s, t, k: mothnav.Navigator("liberzon", 1 / 75, 3)._inner.run(*k),
+    "Navigator.run q16": lambda s, t, k: mothnav.Navigator(
+        "liberzon", 1 / 75, 3, scalar="q16"
+    )._inner.run(*k),
+    "Follower.run": lambda s, t, k: mothnav.Follower(2.0, 1 / 75)._inner.run(k[1]),
+    "Detector.run": lambda s, t, k: mothnav.Detector(1 / 75)._inner.run(k[1]),
+}
+
+
+@pytest.mark.parametrize("name", list(LONG_CALLS))
+def test_long_calls_release_the_gil(scenario, tracks, ticks, name):
+    call = LONG_CALLS[name]
+    share = seen_share(lambda: call(scenario, tracks, ticks))
     assert share > 0.25, f"{name}: this thread ran for {share:.1%} of the call"
