@@ -190,7 +190,8 @@ static void replay_f32(const struct file *trace, const struct file *expected, si
         };
         uint32_t want = le32(expected->data + HEADER_LEN + EXPECTED_LEN * i);
         MothnavPilotTickF32 tick;
-        check(mothnav_pilot_f32_tick(pilot, sense, &tick), "mothnav_pilot_f32_tick", NULL);
+        check(mothnav_pilot_f32_tick(pilot, sense.odor, sense.wind, &tick), "mothnav_pilot_f32_tick",
+              NULL);
         uint32_t pilot_bits[3] = {float_bits(tick.command.velocity.x),
                                   float_bits(tick.command.velocity.y),
                                   float_bits(tick.command.velocity.z)};
@@ -240,7 +241,8 @@ static void replay_q16(const struct file *trace, const struct file *expected, si
         };
         uint32_t want = le32(expected->data + HEADER_LEN + EXPECTED_LEN * i);
         MothnavPilotTickQ16 tick;
-        check(mothnav_pilot_q16_tick(pilot, sense, &tick), "mothnav_pilot_q16_tick", NULL);
+        check(mothnav_pilot_q16_tick(pilot, sense.odor, sense.wind, &tick), "mothnav_pilot_q16_tick",
+              NULL);
         uint32_t pilot_bits[3] = {(uint32_t)tick.command.velocity.x,
                                   (uint32_t)tick.command.velocity.y,
                                   (uint32_t)tick.command.velocity.z};

@@ -18,7 +18,7 @@ use mothnav_ffi::{
     MothnavSenseF32, MothnavSenseQ16, MothnavStatus, MothnavVec3F32, MothnavVec3Q16, detector,
     follower, mothnav_navigator_config_preset, navigator, pilot,
 };
-use mothnav_navigator::{Command, EePhase, Fix, Sense};
+use mothnav_navigator::{Command, EePhase, Fix, Sense, Vec3};
 
 /// Storage for one state, as a C caller declares it (`_Alignas(8) unsigned char buf[N]`).
 #[repr(C, align(8))]
@@ -108,31 +108,31 @@ type PilotInit<P> = unsafe extern "C" fn(
     *mut *mut P,
 ) -> MothnavStatus;
 
-/// `mothnav_pilot_*_tick` for a pilot handle `P`, its sense struct `I` and tick struct `O`.
-type PilotTick<P, I, O> = unsafe extern "C" fn(*mut P, I, *mut O) -> MothnavStatus;
+/// `mothnav_pilot_*_tick` for a pilot handle `P`, its wind struct `W` and tick struct `O`.
+type PilotTick<P, W, O> = unsafe extern "C" fn(*mut P, bool, W, *mut O) -> MothnavStatus;
 
 /// A scalar with a pilot: its C types and its two entry points.
 pub trait PilotAbi: Wire {
     /// Pilot handle.
     type Pilot;
-    /// The C sense struct.
-    type Sense: From<Sense<Self>>;
+    /// The C wind vector.
+    type Wind: From<Vec3<Self>>;
     /// The C tick struct.
     type Tick;
     /// `mothnav_pilot_*_init`.
     const INIT: PilotInit<Self::Pilot>;
     /// `mothnav_pilot_*_tick`.
-    const TICK: PilotTick<Self::Pilot, Self::Sense, Self::Tick>;
+    const TICK: PilotTick<Self::Pilot, Self::Wind, Self::Tick>;
     /// The golden tick's outcome in a tick struct: the command and the detector's label.
     fn outcome(tick: Self::Tick) -> (Command<Self>, EePhase);
 }
 
 impl PilotAbi for f32 {
     type Pilot = pilot::MothnavPilotF32;
-    type Sense = MothnavSenseF32;
+    type Wind = MothnavVec3F32;
     type Tick = MothnavPilotTickF32;
     const INIT: PilotInit<Self::Pilot> = pilot::mothnav_pilot_f32_init;
-    const TICK: PilotTick<Self::Pilot, Self::Sense, Self::Tick> = pilot::mothnav_pilot_f32_tick;
+    const TICK: PilotTick<Self::Pilot, Self::Wind, Self::Tick> = pilot::mothnav_pilot_f32_tick;
     fn outcome(tick: Self::Tick) -> (Command<Self>, EePhase) {
         (tick.command.into(), tick.label.into())
     }
@@ -140,10 +140,10 @@ impl PilotAbi for f32 {
 
 impl PilotAbi for Fix {
     type Pilot = pilot::MothnavPilotQ16;
-    type Sense = MothnavSenseQ16;
+    type Wind = MothnavVec3Q16;
     type Tick = MothnavPilotTickQ16;
     const INIT: PilotInit<Self::Pilot> = pilot::mothnav_pilot_q16_init;
-    const TICK: PilotTick<Self::Pilot, Self::Sense, Self::Tick> = pilot::mothnav_pilot_q16_tick;
+    const TICK: PilotTick<Self::Pilot, Self::Wind, Self::Tick> = pilot::mothnav_pilot_q16_tick;
     fn outcome(tick: Self::Tick) -> (Command<Self>, EePhase) {
         (tick.command.into(), tick.label.into())
     }
@@ -237,7 +237,12 @@ impl<'a, S: PilotAbi> Combined<'a, S> {
         // self` rules out aliasing; `out` is a local, read only after the call returned `Ok`
         // (which means it was written).
         let out = unsafe {
-            ok((S::TICK)(self.pilot, sense.into(), out.as_mut_ptr()))?;
+            ok((S::TICK)(
+                self.pilot,
+                sense.odor,
+                sense.wind.into(),
+                out.as_mut_ptr(),
+            ))?;
             out.assume_init()
         };
         Some(S::outcome(out))

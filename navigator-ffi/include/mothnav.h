@@ -551,16 +551,20 @@ enum MothnavStatus mothnav_pilot_q16_init(void *storage,
                                           struct MothnavConfigError *error,
                                           struct MothnavPilotQ16 **out);
 
-// One control tick: reads `sense`, steps the navigator, the follower toward its command and
-// the detector on the follower's velocity, and writes all three results to `*out` — the same
-// values as `mothnav_navigator_f32_step`, `mothnav_follower_f32_step` and
-// `mothnav_detector_f32_push` called in turn.
+// One control tick: reads the odor sensor (`odor`, already thresholded) and the sensed wind
+// (m/s), steps the navigator, the follower toward its command and the detector on the
+// follower's velocity, and writes all three results to `*out` — the same values as
+// `mothnav_navigator_f32_step` with `{odor, wind}`, `mothnav_follower_f32_step` and
+// `mothnav_detector_f32_push` called in turn. The sense comes as two arguments, not one
+// `MothnavSenseF32`, so that a hard-float ABI passes the wind in FPU registers (a struct of a
+// `bool` and three `float`s goes in core registers and on the stack).
 //
 // # Safety
 // `pilot` must be null or a handle from `mothnav_pilot_f32_init` whose storage is still valid,
 // not used concurrently; `out` null or writable.
 enum MothnavStatus mothnav_pilot_f32_tick(struct MothnavPilotF32 *pilot,
-                                          struct MothnavSenseF32 sense,
+                                          bool odor,
+                                          struct MothnavVec3F32 wind,
                                           struct MothnavPilotTickF32 *out);
 
 // One control tick of a Q16.16 pilot (see `mothnav_pilot_f32_tick`).
@@ -568,7 +572,8 @@ enum MothnavStatus mothnav_pilot_f32_tick(struct MothnavPilotF32 *pilot,
 // # Safety
 // As `mothnav_pilot_f32_tick`, with a handle from `mothnav_pilot_q16_init`.
 enum MothnavStatus mothnav_pilot_q16_tick(struct MothnavPilotQ16 *pilot,
-                                          struct MothnavSenseQ16 sense,
+                                          bool odor,
+                                          struct MothnavVec3Q16 wind,
                                           struct MothnavPilotTickQ16 *out);
 
 // The navigator phase of the last tick (`MOTHNAV_PHASE_WAIT` before the first).

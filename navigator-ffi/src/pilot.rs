@@ -5,7 +5,8 @@
 //! The same arithmetic as the three separate calls (`mothnav_navigator_*_step`,
 //! `mothnav_follower_*_step`, `mothnav_detector_*_push`), in one function: one frame, one
 //! pointer check and no inputs and outputs passed between calls through memory, which is what
-//! the separate calls spend beyond the work itself on a microcontroller.
+//! the separate calls spend beyond the work itself on a microcontroller. The tick returns its
+//! status directly rather than through `storage::status`, which costs an instruction a tick.
 #![allow(unsafe_code)] // `#[unsafe(no_mangle)]` on the exported functions.
 
 use crate::config::{MothnavDetectorConfig, MothnavNavigatorConfig};
@@ -201,10 +202,13 @@ pub unsafe extern "C" fn mothnav_pilot_q16_init(
     }
 }
 
-/// One control tick: reads `sense`, steps the navigator, the follower toward its command and
-/// the detector on the follower's velocity, and writes all three results to `*out` — the same
-/// values as `mothnav_navigator_f32_step`, `mothnav_follower_f32_step` and
-/// `mothnav_detector_f32_push` called in turn.
+/// One control tick: reads the odor sensor (`odor`, already thresholded) and the sensed wind
+/// (m/s), steps the navigator, the follower toward its command and the detector on the
+/// follower's velocity, and writes all three results to `*out` — the same values as
+/// `mothnav_navigator_f32_step` with `{odor, wind}`, `mothnav_follower_f32_step` and
+/// `mothnav_detector_f32_push` called in turn. The sense comes as two arguments, not one
+/// `MothnavSenseF32`, so that a hard-float ABI passes the wind in FPU registers (a struct of a
+/// `bool` and three `float`s goes in core registers and on the stack).
 ///
 /// # Safety
 /// `pilot` must be null or a handle from `mothnav_pilot_f32_init` whose storage is still valid,
@@ -213,15 +217,18 @@ pub unsafe extern "C" fn mothnav_pilot_q16_init(
 #[inline(never)]
 pub unsafe extern "C" fn mothnav_pilot_f32_tick(
     pilot: *mut MothnavPilotF32,
-    sense: MothnavSenseF32,
+    odor: bool,
+    wind: MothnavVec3F32,
     out: *mut MothnavPilotTickF32,
 ) -> MothnavStatus {
-    storage::status(|| {
-        // SAFETY: forwarded contract.
-        let (p, out) = unsafe { storage::state_mut_and_out(pilot, out) }?;
-        out.write(p.0.tick(sense.into()).into());
-        Ok(())
-    })
+    // SAFETY: forwarded contract.
+    match unsafe { storage::state_mut_and_out(pilot, out) } {
+        Ok((p, out)) => {
+            out.write(p.0.tick(MothnavSenseF32 { odor, wind }.into()).into());
+            MothnavStatus::Ok
+        }
+        Err(s) => s,
+    }
 }
 
 /// One control tick of a Q16.16 pilot (see `mothnav_pilot_f32_tick`).
@@ -232,15 +239,18 @@ pub unsafe extern "C" fn mothnav_pilot_f32_tick(
 #[inline(never)]
 pub unsafe extern "C" fn mothnav_pilot_q16_tick(
     pilot: *mut MothnavPilotQ16,
-    sense: MothnavSenseQ16,
+    odor: bool,
+    wind: MothnavVec3Q16,
     out: *mut MothnavPilotTickQ16,
 ) -> MothnavStatus {
-    storage::status(|| {
-        // SAFETY: forwarded contract.
-        let (p, out) = unsafe { storage::state_mut_and_out(pilot, out) }?;
-        out.write(p.0.tick(sense.into()).into());
-        Ok(())
-    })
+    // SAFETY: forwarded contract.
+    match unsafe { storage::state_mut_and_out(pilot, out) } {
+        Ok((p, out)) => {
+            out.write(p.0.tick(MothnavSenseQ16 { odor, wind }.into()).into());
+            MothnavStatus::Ok
+        }
+        Err(s) => s,
+    }
 }
 
 /// The navigator phase of the last tick (`MOTHNAV_PHASE_WAIT` before the first).

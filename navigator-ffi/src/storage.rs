@@ -52,7 +52,7 @@ pub(crate) unsafe fn place<T: Slot>(
 }
 
 /// The state behind `handle`, mutably, and the out-pointer `out`, both checked: the first
-/// two lines of every `step`. One branch on the success path, which runs every control tick;
+/// two lines of every `step`. Two branches on the success path, which runs every control tick;
 /// a failure reports the first bad pointer, `handle` before `out`, null before misaligned.
 ///
 /// # Safety
@@ -63,14 +63,13 @@ pub(crate) unsafe fn state_mut_and_out<'a, T, U>(
     handle: *mut T,
     out: *mut U,
 ) -> Result<(&'a mut T, &'a mut MaybeUninit<U>), MothnavStatus> {
-    if usable(handle) & usable(out) {
-        // SAFETY: both non-null and aligned (checked above); the state is initialised and
-        // unaliased, `out` writable, by the contract; `MaybeUninit` makes no claim about the
-        // current contents of `*out`.
-        Ok(unsafe { (&mut *handle, &mut *out.cast::<MaybeUninit<U>>()) })
-    } else {
-        Err(first_fault(handle, out))
+    if !both_usable(handle, out) {
+        return Err(first_fault(handle, out));
     }
+    // SAFETY: both non-null and aligned (checked above); the state is initialised and
+    // unaliased, `out` writable, by the contract; `MaybeUninit` makes no claim about the
+    // current contents of `*out`.
+    Ok(unsafe { (&mut *handle, &mut *out.cast::<MaybeUninit<U>>()) })
 }
 
 /// As [`state_mut_and_out`], with the state shared (the `phase` and `velocity` getters).
@@ -82,7 +81,7 @@ pub(crate) unsafe fn state_ref_and_out<'a, T, U>(
     handle: *const T,
     out: *mut U,
 ) -> Result<(&'a T, &'a mut MaybeUninit<U>), MothnavStatus> {
-    if usable(handle) & usable(out) {
+    if both_usable(handle, out) {
         // SAFETY: as in `state_mut_and_out`, with a shared borrow of the state.
         Ok(unsafe { (&*handle, &mut *out.cast::<MaybeUninit<U>>()) })
     } else {
@@ -173,10 +172,12 @@ pub(crate) unsafe fn init<T: Slot>(
     }
 }
 
-/// Non-null and aligned for `T`. Branch-free, so that two of them cost one branch.
+/// Both pointers non-null and aligned for their types: their misaligned low bits OR-ed into one
+/// test, so that the success path costs one test for alignment and one per pointer for null.
 #[inline(always)]
-fn usable<T>(ptr: *const T) -> bool {
-    !ptr.is_null() & ptr.is_aligned()
+fn both_usable<T, U>(a: *const T, b: *const U) -> bool {
+    let misaligned = (a.addr() & (align_of::<T>() - 1)) | (b.addr() & (align_of::<U>() - 1));
+    misaligned == 0 && !a.is_null() & !b.is_null()
 }
 
 /// The status of a failed [`state_mut_and_out`]: the first bad pointer's, `handle` first. Off

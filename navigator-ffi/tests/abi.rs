@@ -92,7 +92,7 @@ fn init_nav(
 const A_MAX: [f32; 4] = [2.0, 0.5, 8.0, f32::INFINITY];
 
 /// A pilot's entry points in one scalar, so that one helper drives both.
-struct PilotAbi<P, S, T> {
+struct PilotAbi<P, W, T> {
     size: usize,
     init: unsafe extern "C" fn(
         *mut c_void,
@@ -103,25 +103,25 @@ struct PilotAbi<P, S, T> {
         *mut MothnavConfigError,
         *mut *mut P,
     ) -> MothnavStatus,
-    tick: unsafe extern "C" fn(*mut P, S, *mut T) -> MothnavStatus,
+    tick: unsafe extern "C" fn(*mut P, bool, W, *mut T) -> MothnavStatus,
     phase: unsafe extern "C" fn(*const P, *mut MothnavPhase) -> MothnavStatus,
 }
 
-const PILOT_F32: PilotAbi<MothnavPilotF32, MothnavSenseF32, MothnavPilotTickF32> = PilotAbi {
+const PILOT_F32: PilotAbi<MothnavPilotF32, MothnavVec3F32, MothnavPilotTickF32> = PilotAbi {
     size: MOTHNAV_PILOT_F32_SIZE,
     init: mothnav_pilot_f32_init,
     tick: mothnav_pilot_f32_tick,
     phase: mothnav_pilot_f32_phase,
 };
 
-const PILOT_Q16: PilotAbi<MothnavPilotQ16, MothnavSenseQ16, MothnavPilotTickQ16> = PilotAbi {
+const PILOT_Q16: PilotAbi<MothnavPilotQ16, MothnavVec3Q16, MothnavPilotTickQ16> = PilotAbi {
     size: MOTHNAV_PILOT_Q16_SIZE,
     init: mothnav_pilot_q16_init,
     tick: mothnav_pilot_q16_tick,
     phase: mothnav_pilot_q16_phase,
 };
 
-impl<P, S, T> PilotAbi<P, S, T> {
+impl<P, W, T> PilotAbi<P, W, T> {
     /// A pilot in `buf` that must init; its handle.
     fn init_ok(
         &self,
@@ -139,14 +139,14 @@ impl<P, S, T> PilotAbi<P, S, T> {
 
     /// One tick that must succeed, written into uninitialised memory as C declares it; the
     /// tick and the pilot's phase after it.
-    fn tick_ok(&self, pilot: *mut P, sense: S) -> (T, MothnavPhase) {
+    fn tick_ok(&self, pilot: *mut P, odor: bool, wind: W) -> (T, MothnavPhase) {
         let mut out = core::mem::MaybeUninit::uninit();
         let mut phase = core::mem::MaybeUninit::uninit();
         // SAFETY: a live handle from `init_ok`; the out-pointers are valid for writes and read
         // only after `Ok`.
         unsafe {
             assert_eq!(
-                (self.tick)(pilot, sense, out.as_mut_ptr()),
+                (self.tick)(pilot, odor, wind, out.as_mut_ptr()),
                 MothnavStatus::Ok
             );
             assert_eq!((self.phase)(pilot, phase.as_mut_ptr()), MothnavStatus::Ok);
@@ -242,7 +242,7 @@ fn float_abi_matches_the_rust_api_bit_for_bit() {
                     MothnavStatus::Ok
                 );
             }
-            let (got, pilot_phase) = PILOT_F32.tick_ok(pilot, sense);
+            let (got, pilot_phase) = PILOT_F32.tick_ok(pilot, sense.odor, sense.wind);
             let bits = |v: Vec3<f32>| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
             let c_bits = |v: MothnavVec3F32| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
             assert_eq!(
@@ -326,7 +326,7 @@ fn q16_abi_matches_the_rust_api_bit_for_bit() {
                     MothnavStatus::Ok
                 );
             }
-            let (got, pilot_phase) = PILOT_Q16.tick_ok(pilot, sense);
+            let (got, pilot_phase) = PILOT_Q16.tick_ok(pilot, sense.odor, sense.wind);
             assert_eq!(cmd.velocity, want.velocity.into(), "preset {p} tick {tick}");
             assert_eq!(Phase::from(cmd.phase), want.phase, "preset {p} tick {tick}");
             assert_eq!(v, want_v.into(), "preset {p} tick {tick}");
@@ -596,23 +596,17 @@ fn preset_round_trips_through_the_c_struct() {
 /// null before misaligned), change nothing and leave the out-struct untouched; in both scalars.
 #[test]
 fn pilot_bad_storage_and_pointers_are_statuses() {
-    let sense_f32 = MothnavSenseF32 {
-        odor: true,
-        wind: MothnavVec3F32 {
-            x: 0.25,
-            y: 0.0,
-            z: 0.0,
-        },
+    let wind_f32 = MothnavVec3F32 {
+        x: 0.25,
+        y: 0.0,
+        z: 0.0,
     };
-    let sense_q16 = MothnavSenseQ16 {
-        odor: true,
-        wind: Vec3::<Fix>::from_f32(0.25, 0.0, 0.0).into(),
-    };
-    check_pilot_pointers(&PILOT_F32, sense_f32);
-    check_pilot_pointers(&PILOT_Q16, sense_q16);
+    check_pilot_pointers(&PILOT_F32, wind_f32);
+    check_pilot_pointers(&PILOT_Q16, Vec3::<Fix>::from_f32(0.25, 0.0, 0.0).into());
 }
 
-fn check_pilot_pointers<P, S: Copy, T>(abi: &PilotAbi<P, S, T>, sense: S) {
+/// Every bad pointer of a tick, with odor present and wind `wind`.
+fn check_pilot_pointers<P, W: Copy, T>(abi: &PilotAbi<P, W, T>, wind: W) {
     let c = preset(MOTHNAV_PRESET_LIBERZON, 3);
     let dc = detector_config();
     let mut buf = Buf::new();
@@ -669,7 +663,7 @@ fn check_pilot_pointers<P, S: Copy, T>(abi: &PilotAbi<P, S, T>, sense: S) {
             (null_mut(), bad_out, MothnavStatus::NullPointer),
         ];
         for (i, (p, o, want)) in cases.into_iter().enumerate() {
-            assert_eq!((abi.tick)(p, sense, o), want, "case {i}");
+            assert_eq!((abi.tick)(p, true, wind, o), want, "case {i}");
         }
         assert!(out_buf.0.iter().all(|&b| b == 0xA5), "out untouched");
         let mut phase = MothnavPhase::Explore;
@@ -681,7 +675,7 @@ fn check_pilot_pointers<P, S: Copy, T>(abi: &PilotAbi<P, S, T>, sense: S) {
         assert_eq!((abi.phase)(pilot, bad_phase), MothnavStatus::Misaligned);
     }
     // The first good tick sees odor: the navigator surges.
-    let (_, phase) = abi.tick_ok(pilot, sense);
+    let (_, phase) = abi.tick_ok(pilot, true, wind);
     assert_eq!(phase, MothnavPhase::Exploit);
 }
 
