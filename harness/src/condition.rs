@@ -1,6 +1,6 @@
 //! The two flow conditions of the wind-tunnel experiment.
 
-use crate::table::Values;
+use crate::table::{Column, Kind, Values};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -30,6 +30,14 @@ impl Condition {
 
 /// The names of the conditions in files, in code order.
 pub const CONDITION_NAMES: &[&str] = &["undisturbed", "disturbed"];
+
+/// The `condition` column, as every table that has one declares it ([`condition_values`]).
+pub const CONDITION_COLUMN: Column = Column {
+    name: "condition",
+    kind: Kind::Category,
+    unit: "",
+    doc: "flow condition: undisturbed or disturbed",
+};
 
 /// Conditions as a category column of a table ([`CONDITION_NAMES`]).
 pub fn condition_values(conditions: impl Iterator<Item = Condition>) -> Values {

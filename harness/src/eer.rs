@@ -23,7 +23,7 @@
 //! far − near EER, and Spearman's ρ between centre distance and the mean curve.
 
 use crate::condition::Condition;
-use crate::condition::condition_values;
+use crate::condition::{CONDITION_COLUMN, condition_values};
 use crate::error::{ScenarioError, check_range};
 use crate::label::Label;
 use crate::labels::LabelledFlight;
@@ -323,12 +323,7 @@ pub static EER_CURVE: Schema = Schema {
           among a flight's samples within ±half-width of distance d from the source, mean and \
           standard deviation over the flights that have samples there.",
     columns: &[
-        Column {
-            name: "condition",
-            kind: Kind::Category,
-            unit: "",
-            doc: "flow condition: undisturbed or disturbed",
-        },
+        CONDITION_COLUMN,
         Column {
             name: "distance_m",
             kind: Kind::Float(Digits::Fixed(3)),
@@ -363,12 +358,7 @@ pub static FLIGHT_EER: Schema = Schema {
           near: centres below the near distance, far: at or beyond it. Empty where the flight \
           does not reach the range.",
     columns: &[
-        Column {
-            name: "condition",
-            kind: Kind::Category,
-            unit: "",
-            doc: "flow condition: undisturbed or disturbed",
-        },
+        CONDITION_COLUMN,
         Column {
             name: "flight",
             kind: Kind::Id,

@@ -9,7 +9,7 @@
 //! time-mean concentration profile. `docs/calibration.md` states the targets these statistics
 //! are compared with and their sources.
 
-use crate::condition::{Condition, condition_values};
+use crate::condition::{CONDITION_COLUMN, Condition, condition_values};
 use crate::error::ScenarioError;
 use crate::plume::Plume;
 use crate::progress::Progress;
@@ -37,12 +37,7 @@ pub static PLUME_STATS: Schema = Schema {
     doc: "One row per probe of the grid (x outer, then y, then z) and condition: what a \
           stationary probe senses through the navigator's sensor after the warm-up.",
     columns: &[
-        Column {
-            name: "condition",
-            kind: Kind::Category,
-            unit: "",
-            doc: "flow condition",
-        },
+        CONDITION_COLUMN,
         Column {
             name: "x",
             kind: Kind::Float(Digits::Shortest),
@@ -106,12 +101,7 @@ pub static PLUME_WIDTH: Schema = Schema {
     doc: "One row per downwind distance of the grid and condition: the plume's width as the \
           second central moment of the time-mean concentration across finer probe lines.",
     columns: &[
-        Column {
-            name: "condition",
-            kind: Kind::Category,
-            unit: "",
-            doc: "flow condition",
-        },
+        CONDITION_COLUMN,
         Column {
             name: "x",
             kind: Kind::Float(Digits::Shortest),

@@ -18,7 +18,7 @@
 //! axis' share of the positional variance by PCA of the pooled within-flight covariance
 //! ([`crate::stats::pca`], as the fit's PCA of measured tracks).
 
-use crate::condition::{Condition, condition_values};
+use crate::condition::{CONDITION_COLUMN, Condition, condition_values};
 use crate::stats::median;
 use crate::stats::pca::{axis_shares, pooled_covariance};
 use crate::table::{Column, Digits, Kind, Schema, Table, Values};
@@ -186,12 +186,7 @@ pub static FLIGHT_SHAPE: Schema = Schema {
     doc: "One row per condition: the shape of its successful flights (medians over flights, \
           position shares of the pooled variance); an undefined value is empty.",
     columns: &[
-        Column {
-            name: "condition",
-            kind: Kind::Category,
-            unit: "",
-            doc: "flow condition",
-        },
+        CONDITION_COLUMN,
         Column {
             name: "flights",
             kind: Kind::Int,

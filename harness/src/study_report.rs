@@ -5,7 +5,7 @@
 
 use crate::compete;
 use crate::condition::Condition;
-use crate::condition::condition_values;
+use crate::condition::{CONDITION_COLUMN, condition_values};
 use crate::eer::{self, EerAnalysis};
 use crate::fit::configs::Model;
 use crate::fit::metrics::Axes;
@@ -638,12 +638,7 @@ pub static SEGMENTATION: Schema = Schema {
     doc: "One row per condition and labelling rule: the segmentation's pooled agreement with \
           the simulated flights' ground-truth phases.",
     columns: &[
-        Column {
-            name: "condition",
-            kind: Kind::Category,
-            unit: "",
-            doc: "flow condition",
-        },
+        CONDITION_COLUMN,
         Column {
             name: "rule",
             kind: Kind::Text,

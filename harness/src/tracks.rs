@@ -6,7 +6,7 @@
 //! lines starting with `#` are comments. Rows of a flight need not be contiguous, but within a
 //! flight time must strictly increase. Every problem is reported with the file, line and column.
 
-use crate::condition::{Condition, condition_values};
+use crate::condition::{CONDITION_COLUMN, Condition, condition_values};
 use crate::error::{ScenarioError, check_count, check_range};
 use crate::kinematics::MIN_SAMPLES;
 use crate::table::parquet_file::{Cell, cell};
@@ -852,12 +852,7 @@ pub static TRACKS: Schema = Schema {
             unit: "",
             doc: "thresholded odor detection of that tick",
         },
-        Column {
-            name: "condition",
-            kind: Kind::Category,
-            unit: "",
-            doc: "flow condition: undisturbed or disturbed",
-        },
+        CONDITION_COLUMN,
     ],
 };
 
