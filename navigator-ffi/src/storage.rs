@@ -173,7 +173,8 @@ pub(crate) unsafe fn init<T: Slot>(
 }
 
 /// Both pointers non-null and aligned for their types: their misaligned low bits OR-ed into one
-/// test, so that the success path costs one test for alignment and one per pointer for null.
+/// test, and the two null tests combined without a branch between them, so that the success path
+/// costs two branches.
 #[inline(always)]
 fn both_usable<T, U>(a: *const T, b: *const U) -> bool {
     let misaligned = (a.addr() & (align_of::<T>() - 1)) | (b.addr() & (align_of::<U>() - 1));
