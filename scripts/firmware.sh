@@ -111,8 +111,9 @@ for v in "${variants[@]}"; do
         echo "c_abi target=$t features=\"$feats\" c_entry=$ips c_separate=$separate rust_opaque=$opaque ratio=$ratio ratio_separate=$ratio_separate rust_constant_config=$rust_ips ratio_constant_config=$ratio_const"
         if ! awk -v x="$ratio" 'BEGIN { exit !(x <= 1.10) }'; then
             case "$t $feats" in
-                # Not met, reported only: M4F f32 (one C call's frame, pointer checks, the sense
-                # struct through core registers and the result through memory; see README).
+                # Not met, reported only: M4F f32 (one C call's frame, pointer checks, the
+                # arguments kept across the `sqrtf` calls and the result through memory; see
+                # README).
                 "thumbv7em-none-eabihf c-abi")
                     say "BAR MISSED (reported, not enforced; see README): $t ($feats): C entry point $ips instructions per step, $ratio x the Rust API's $opaque" ;;
                 # Met, so enforced: M0 Q16.16, RV32 f32 and RV32 Q16.16.
