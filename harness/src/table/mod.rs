@@ -13,6 +13,7 @@
 pub mod csv_text;
 pub mod parquet_file;
 
+use rayon::prelude::*;
 use std::fmt;
 use std::io::{self, Write};
 use std::str::FromStr;
@@ -339,8 +340,8 @@ impl Table {
 pub enum Chunk {
     /// CSV rows (no header), and the columns they have.
     Csv {
-        /// The rows' bytes.
-        bytes: Vec<u8>,
+        /// The rows' bytes, in pieces to be written one after another.
+        pieces: Vec<Vec<u8>>,
         /// The columns (no rows).
         layout: Table,
     },
@@ -350,13 +351,25 @@ pub enum Chunk {
 
 impl Chunk {
     /// Encodes `table` (on any thread: the chunks of one file may be encoded in parallel).
+    /// A large table's CSV rows are formatted in parallel too, a piece of rows each; the bytes
+    /// are the same for any number of threads.
     pub fn encode(format: Format, table: &Table) -> io::Result<Chunk> {
+        /// Rows a piece: enough that a piece outweighs handing it to a thread.
+        const PIECE_ROWS: usize = 16_384;
         Ok(match format {
             Format::Csv => {
-                let mut bytes = Vec::with_capacity(table.rows() * 12 * table.columns.len());
-                csv_text::rows(table, &mut bytes);
+                let rows = table.rows();
+                let pieces = (0..rows.div_ceil(PIECE_ROWS))
+                    .into_par_iter()
+                    .map(|k| {
+                        let piece = k * PIECE_ROWS..((k + 1) * PIECE_ROWS).min(rows);
+                        let mut bytes = Vec::with_capacity(piece.len() * 12 * table.columns.len());
+                        csv_text::rows(table, piece, &mut bytes);
+                        bytes
+                    })
+                    .collect();
                 Chunk::Csv {
-                    bytes,
+                    pieces,
                     layout: table.layout(),
                 }
             }
@@ -420,14 +433,20 @@ impl<'w> TableWriter<'w> {
             };
         }
         match (&mut self.state, chunk) {
-            (State::Csv { w, layout }, Chunk::Csv { bytes, layout: got }) => {
+            (
+                State::Csv { w, layout },
+                Chunk::Csv {
+                    pieces,
+                    layout: got,
+                },
+            ) => {
                 if !layout.same_layout(&got) {
                     return Err(io::Error::other(format!(
                         "a chunk of `{}` has other columns than the table",
                         layout.schema.name
                     )));
                 }
-                w.write_all(&bytes)
+                pieces.iter().try_for_each(|bytes| w.write_all(bytes))
             }
             (State::Parquet(p), Chunk::Parquet(batch)) => p.write(&batch),
             _ => Err(io::Error::other("a chunk of the other format")),
