@@ -15,6 +15,8 @@ use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use parquet::arrow::ArrowWriter;
 use parquet::basic::Compression;
 use parquet::file::properties::WriterProperties;
+use parquet::schema::types::ColumnPath;
+use rayon::prelude::*;
 use std::collections::HashMap;
 use std::io::{self, Write};
 use std::sync::Arc;
@@ -52,11 +54,11 @@ pub fn arrow_schema(table: &Table) -> SchemaRef {
     Arc::new(Schema::new_with_metadata(fields, meta))
 }
 
-/// `table` as one Arrow record batch.
+/// `table` as one Arrow record batch (its columns converted in parallel).
 pub fn record_batch(table: &Table) -> io::Result<RecordBatch> {
     let arrays: Vec<ArrayRef> = table
         .columns()
-        .iter()
+        .par_iter()
         .map(|(_, values)| -> io::Result<ArrayRef> {
             Ok(match values {
                 Values::Int(v) => Arc::new(Int64Array::from(v.clone())),
@@ -70,6 +72,10 @@ pub fn record_batch(table: &Table) -> io::Result<RecordBatch> {
                     )
                 }
                 Values::Bool(v) => Arc::new(BooleanArray::from(v.clone())),
+                // Without an undefined value the column needs no validity bitmap.
+                Values::Float(v) if v.iter().all(|x| x.is_some_and(f64::is_finite)) => Arc::new(
+                    Float64Array::from_iter_values(v.iter().map(|x| x.unwrap_or_default())),
+                ),
                 Values::Float(v) => Arc::new(Float64Array::from_iter(
                     v.iter().map(|x| x.filter(|x| x.is_finite())),
                 )),
@@ -88,10 +94,18 @@ pub struct Writer<'w> {
 impl<'w> Writer<'w> {
     /// Starts a file of batches with `schema`.
     pub fn new(w: &'w mut (dyn Write + Send), schema: SchemaRef) -> io::Result<Self> {
-        let props = WriterProperties::builder()
+        let mut props = WriterProperties::builder()
             .set_compression(Compression::SNAPPY)
-            .set_max_row_group_row_count(Some(ROW_GROUP_ROWS))
-            .build();
+            .set_max_row_group_row_count(Some(ROW_GROUP_ROWS));
+        // Reals (times, positions, rates) hardly ever repeat: a dictionary of them only costs
+        // time before the writer gives up on it, so they are written plain.
+        for field in schema.fields() {
+            if field.data_type() == &DataType::Float64 {
+                props = props
+                    .set_column_dictionary_enabled(ColumnPath::from(field.name().as_str()), false);
+            }
+        }
+        let props = props.build();
         let inner =
             ArrowWriter::try_new(w, schema.clone(), Some(props)).map_err(io::Error::other)?;
         Ok(Self { inner, schema })
