@@ -10,7 +10,7 @@ use crate::puffs::{PuffConfig, PuffIndex, Puffs};
 use crate::rng::{Domain, stream};
 use crate::tunnel::TunnelConfig;
 use crate::wake::{Wake, WakeConfig};
-use crate::wind::{WindConfig, WindField};
+use crate::wind::{WindConfig, WindField, WindGrid};
 
 /// What a plume needs of a validated scenario: the time step, the tunnel and the flow and
 /// source settings.
@@ -37,9 +37,45 @@ pub struct Plume {
     tunnel: TunnelConfig,
     wind: WindField,
     wake: Option<Wake>,
+    /// The wake at the next tick, built while `wake` is read (see [`Plume::step_beside`]).
+    next_wake: Option<Wake>,
     puffs: Puffs,
     index: PuffIndex,
+    /// The puff index of the next tick, built while `index` is read.
+    next_index: PuffIndex,
     mass: f64,
+}
+
+/// What queries read of a plume at one time: the flow and the indexed puffs.
+#[derive(Clone, Copy, Debug)]
+pub struct PlumeNow<'a> {
+    wind: &'a WindGrid,
+    wake: Option<&'a Wake>,
+    index: &'a PuffIndex,
+}
+
+impl PlumeNow<'_> {
+    /// Local wind at `p` (mean + meander + wake), m/s; zero inside the cylinder.
+    #[inline]
+    pub fn wind_at(&self, p: [f64; 3]) -> [f64; 3] {
+        local_wind(self.wind, self.wake, p)
+    }
+
+    /// Odour concentration at `p`, mass/m³.
+    pub fn concentration_at(&self, p: [f64; 3]) -> f64 {
+        self.index.concentration(p)
+    }
+
+    /// Concentrations at many points at once: `out[i]` for `points[i]`, equal to
+    /// [`PlumeNow::concentration_at`] there. Each query visits only the puffs near its point,
+    /// and consecutive points in one cell of the index share the visit (so list nearby agents
+    /// together).
+    ///
+    /// # Panics
+    /// If `points` and `out` differ in length.
+    pub fn concentrations(&self, points: &[[f64; 3]], out: &mut [f64]) {
+        self.index.concentrations(points, out);
+    }
 }
 
 impl Plume {
@@ -71,8 +107,10 @@ impl Plume {
             tick: -warmup_ticks,
             tunnel,
             wind,
+            next_wake: wake.clone(),
             wake,
             puffs,
+            next_index: index.clone(),
             index,
             mass: setup.puffs.mass,
         };
@@ -84,24 +122,79 @@ impl Plume {
 
     /// Advances the plume by one time step.
     pub fn step(&mut self) {
+        self.advance(|_| (), |_| (), false);
+    }
+
+    /// Runs `read_a` and `read_b` on the plume as it is now, then advances it; returns what the
+    /// two return. The same as running both on [`Plume::now`] and then [`Plume::step`], in
+    /// less wall time: the step has two independent halves, the flow's (wind and wake) and the
+    /// puffs' (moved with the current flow, then re-indexed), and each runs with one of the
+    /// reads on its own thread of the pool, if one is free. Flights sharing a plume are stepped
+    /// this way, split between the two reads so that both threads finish together.
+    pub fn step_beside<A: Send, B: Send>(
+        &mut self,
+        read_a: impl FnOnce(PlumeNow<'_>) -> A + Send,
+        read_b: impl FnOnce(PlumeNow<'_>) -> B + Send,
+    ) -> (A, B) {
+        self.advance(read_a, read_b, true)
+    }
+
+    /// [`Plume::step_beside`], on two threads only if `parallel`.
+    fn advance<A: Send, B: Send>(
+        &mut self,
+        read_a: impl FnOnce(PlumeNow<'_>) -> A + Send,
+        read_b: impl FnOnce(PlumeNow<'_>) -> B + Send,
+        parallel: bool,
+    ) -> (A, B) {
         let t = self.time();
-        let wind = &self.wind;
-        // Without a wake the closure is the bare interpolation, inlined into the puff loop.
-        match self.wake.as_ref() {
-            None => self.puffs.step(t, &self.tunnel, |p| wind.velocity_at(p)),
-            Some(w) => self
-                .puffs
-                .step(t, &self.tunnel, |p| local_wind(wind, Some(w), p)),
-        }
-        self.wind.step();
-        self.tick += 1;
-        let t = self.time();
-        if let Some(w) = &mut self.wake {
-            w.set_time(t);
-        }
+        let next_t = (self.tick + 1) as f64 * self.dt;
+        let (wind, mut next_wind) = self.wind.split();
+        let wake = self.wake.as_ref();
+        let now = PlumeNow {
+            wind,
+            wake,
+            index: &self.index,
+        };
+        let (puffs, tunnel, mass) = (&mut self.puffs, &self.tunnel, self.mass);
+        let (next_wake, next_index) = (&mut self.next_wake, &mut self.next_index);
         // Nothing queries the plume during the warm-up: the index is first needed at t = 0.
-        if self.tick >= 0 {
-            self.index.rebuild(&self.puffs, self.mass);
+        let index_next = self.tick + 1 >= 0;
+        let flow = || {
+            next_wind.prepare(wind);
+            if let Some(w) = next_wake {
+                w.set_time(next_t);
+            }
+            read_a(now)
+        };
+        let puffs = || {
+            // Without a wake the closure is the bare interpolation, inlined into the puff loop.
+            match wake {
+                None => puffs.step(t, tunnel, |p| wind.velocity_at(p)),
+                Some(w) => puffs.step(t, tunnel, |p| local_wind(wind, Some(w), p)),
+            }
+            if index_next {
+                next_index.rebuild(puffs, mass);
+            }
+            read_b(now)
+        };
+        let out = if parallel {
+            rayon::join(flow, puffs)
+        } else {
+            (flow(), puffs())
+        };
+        self.wind.take_prepared();
+        std::mem::swap(&mut self.wake, &mut self.next_wake);
+        std::mem::swap(&mut self.index, &mut self.next_index);
+        self.tick += 1;
+        out
+    }
+
+    /// What queries read of the plume at the current time.
+    pub fn now(&self) -> PlumeNow<'_> {
+        PlumeNow {
+            wind: self.wind.grid(),
+            wake: self.wake.as_ref(),
+            index: &self.index,
         }
     }
 
@@ -113,7 +206,7 @@ impl Plume {
     /// Local wind at `p` (mean + meander + wake), m/s; zero inside the cylinder.
     #[inline]
     pub fn wind_at(&self, p: [f64; 3]) -> [f64; 3] {
-        local_wind(&self.wind, self.wake.as_ref(), p)
+        self.now().wind_at(p)
     }
 
     /// Odour concentration at `p`, mass/m³.
@@ -121,10 +214,7 @@ impl Plume {
         self.index.concentration(p)
     }
 
-    /// Concentrations at many points at once: `out[i]` for `points[i]`, equal to
-    /// [`Plume::concentration_at`] there. Each query visits only the puffs near its point, and
-    /// consecutive points in one cell of the index share the visit (so list nearby agents
-    /// together).
+    /// Concentrations at many points at once, as [`PlumeNow::concentrations`].
     ///
     /// # Panics
     /// If `points` and `out` differ in length.
@@ -168,7 +258,7 @@ impl Plume {
 
 /// Mean + meander wind plus the wake's perturbation, zero inside the cylinder.
 #[inline]
-fn local_wind(wind: &WindField, wake: Option<&Wake>, p: [f64; 3]) -> [f64; 3] {
+fn local_wind(wind: &WindGrid, wake: Option<&Wake>, p: [f64; 3]) -> [f64; 3] {
     let base = wind.velocity_at(p);
     match wake {
         None => base,
@@ -210,6 +300,36 @@ mod tests {
         assert!(a.0.iter().any(|&c| c > 0.0));
         assert_ne!(a.0, run(1, 1).0);
         assert_ne!(a.0, run(2, 0).0);
+    }
+
+    #[test]
+    fn reads_beside_the_step_see_the_plume_before_it_and_change_nothing() {
+        // The reference steps one plume plainly, reading it between steps; the other reads it
+        // through step_beside on a two-thread pool, where the two halves of the step do run
+        // beside the reads. Same seed: every read and the final state must be identical.
+        let s = short_warmup();
+        let points = [[0.5, 0.0, 0.0], [1.0, 0.05, 0.02], [2.0, -0.1, 0.0]];
+        let read = |now: PlumeNow<'_>| points.map(|p| (now.concentration_at(p), now.wind_at(p)));
+        for condition in [Condition::Undisturbed, Condition::Disturbed] {
+            let mut plain = Plume::new(&s.plume_setup(), condition, 5, 0);
+            let mut beside = plain.clone();
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(2)
+                .build()
+                .unwrap();
+            for _ in 0..200 {
+                let want = read(plain.now());
+                plain.step();
+                let got = pool.install(|| beside.step_beside(read, read));
+                assert_eq!(got, (want, want), "{condition:?} at t = {}", plain.time());
+            }
+            assert_eq!(beside.time(), plain.time());
+            assert_eq!(
+                beside.concentration_slice(0.0, 30, 10),
+                plain.concentration_slice(0.0, 30, 10)
+            );
+            assert!(read(plain.now()).iter().any(|(c, _)| *c > 0.0));
+        }
     }
 
     #[test]

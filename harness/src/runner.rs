@@ -12,7 +12,7 @@
 use crate::condition::Condition;
 use crate::error::ScenarioError;
 use crate::flight::{Flight, FlightRecord, Outcome};
-use crate::plume::Plume;
+use crate::plume::{Plume, PlumeNow};
 use crate::progress::Progress;
 use crate::scenario::Scenario;
 use crate::table::{Column, Digits, Kind, Schema, Table, Values};
@@ -238,42 +238,85 @@ fn fly_group(
     Ok(flights.into_iter().filter_map(Flight::finish).collect())
 }
 
-/// Steps `flights` together in `plume` — one batch concentration query for all flights still
-/// flying, one flight step each, then one plume step — until every flight has ended or `ticks`
-/// ticks have passed. Returns the number of flight steps taken. `progress` advances by one per
-/// flight that ends.
+/// Steps `flights` together in `plume` until every flight has ended or `ticks` ticks have
+/// passed: each tick, the flights still flying step on the plume as it is (one batch
+/// concentration query and one flight step each) while the plume computes its next step.
+/// Returns the number of flight steps taken. `progress` advances by one per flight that ends.
+///
+/// The flights are split between the two reads of [`Plume::step_beside`], which run on two
+/// threads beside the two halves of the plume's step. The split follows the threads' timings
+/// tick by tick so that both finish together; it changes who computes what, never what is
+/// computed.
 pub fn fly_together(
     plume: &mut Plume,
     flights: &mut [Flight],
     ticks: u64,
     progress: &dyn Progress,
 ) -> u64 {
-    // Indices of the flights still flying, and their positions and concentrations.
-    let mut active: Vec<usize> = (0..flights.len())
-        .filter(|&k| flights[k].outcome().is_none())
-        .collect();
-    let mut points = Vec::with_capacity(active.len());
-    let mut conc = Vec::with_capacity(active.len());
     let mut steps = 0;
+    // Flights stepped by the first read; the rest by the second.
+    let mut first = flights.len() / 2;
+    let mut scratch = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..ticks {
+        let mut active: Vec<&mut Flight> = flights
+            .iter_mut()
+            .filter(|f| f.outcome().is_none())
+            .collect();
         if active.is_empty() {
             break;
         }
-        points.clear();
-        points.extend(active.iter().map(|&k| flights[k].position()));
-        conc.resize(points.len(), 0.0);
-        plume.concentrations(&points, &mut conc);
-        for (&k, (&p, &c)) in active.iter().zip(points.iter().zip(&conc)) {
-            let ended = flights[k].step(c, plume.wind_at(p)).is_some();
-            if ended {
-                progress.advance(1);
-            }
-        }
         steps += active.len() as u64;
-        active.retain(|&k| flights[k].outcome().is_none());
-        plume.step();
+        first = first.min(active.len());
+        let (one, two) = active.split_at_mut(first);
+        let (points_a, conc_a, points_b, conc_b) = &mut scratch;
+        let start = std::time::Instant::now();
+        let (done_one, done_two) = plume.step_beside(
+            |now| {
+                let begun = start.elapsed();
+                step_flights(now, one, points_a, conc_a, progress);
+                (begun, start.elapsed())
+            },
+            |now| {
+                let begun = start.elapsed();
+                step_flights(now, two, points_b, conc_b, progress);
+                (begun, start.elapsed())
+            },
+        );
+        // Move flights towards the thread that finished first: half its lead's worth (the
+        // other thread gains what this one loses), at most a few a tick.
+        let n = active.len();
+        let (one_time, two_time) = (
+            done_one.1.saturating_sub(done_one.0).as_secs_f64(),
+            done_two.1.saturating_sub(done_two.0).as_secs_f64(),
+        );
+        let per_flight = (one_time + two_time) / n as f64;
+        let lead = done_two.1.as_secs_f64() - done_one.1.as_secs_f64();
+        if per_flight > 0.0 {
+            let shift = (0.5 * lead / per_flight).round().clamp(-4.0, 4.0) as isize;
+            first = first.saturating_add_signed(shift).min(n);
+        }
     }
     steps
+}
+
+/// One tick of `flights` on `now`: their concentrations in one batch (`points`, `conc`:
+/// scratch), then one step each.
+fn step_flights(
+    now: PlumeNow<'_>,
+    flights: &mut [&mut Flight],
+    points: &mut Vec<[f64; 3]>,
+    conc: &mut Vec<f64>,
+    progress: &dyn Progress,
+) {
+    points.clear();
+    points.extend(flights.iter().map(|f| f.position()));
+    conc.resize(points.len(), 0.0);
+    now.concentrations(points, conc);
+    for (f, (&p, &c)) in flights.iter_mut().zip(points.iter().zip(conc.iter())) {
+        if f.step(c, now.wind_at(p)).is_some() {
+            progress.advance(1);
+        }
+    }
 }
 
 /// The per-flight summaries table (`flights.csv` / `flights.parquet`).

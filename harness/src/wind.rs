@@ -148,6 +148,15 @@ impl WindConfig {
 /// The evolving mean + meander velocity field of one realisation.
 #[derive(Clone, Debug)]
 pub struct WindField {
+    /// The velocities queries read.
+    grid: WindGrid,
+    /// What advances them.
+    stepper: WindStepper,
+}
+
+/// The wind's velocity nodes at one time: what a velocity query reads.
+#[derive(Clone, Debug)]
+pub(crate) struct WindGrid {
     /// Interior nodes per axis.
     n: [usize; 3],
     /// Nodes per axis including the halo (`n + 2`).
@@ -156,15 +165,25 @@ pub struct WindField {
     inv_h: [f64; 3],
     /// Position of interior node (0, 0, 0): the tunnel's lower corner, m.
     origin: [f64; 3],
+    /// Velocity at every node, x fastest; only the interior nodes are current (the halo is
+    /// rewritten from the boundary noise at each step).
+    field: Vec<[f64; 3]>,
+}
+
+/// The dynamics of a [`WindGrid`]: the PDE's coefficients, the boundary noise and the buffers
+/// the next step is built in, kept apart from the grid so that the next step can be computed
+/// while the current grid is being read.
+#[derive(Clone, Debug)]
+struct WindStepper {
     /// Mean velocity, m/s.
     mean: [f64; 3],
     /// Eddy diffusivity, m²/s.
     diffusivity: f64,
     /// Time step, s.
     dt: f64,
-    /// Velocity at every node (halo included), x fastest.
-    field: Vec<[f64; 3]>,
-    /// The next interior values; trades places with `field` after each step (its halo is stale).
+    /// The current field with its halo set from the boundary noise: the stencil's input.
+    staged: Vec<[f64; 3]>,
+    /// The next field; trades places with the grid's after each step (its halo is stale).
     next: Vec<[f64; 3]>,
     /// Corner noise, corner index `bx + 2·by + 4·bz`, m/s.
     corner_noise: [[f64; 3]; 8],
@@ -198,41 +217,71 @@ impl WindField {
             *q = sigma * rng.sample::<f64, _>(StandardNormal);
         }
         let h = cfg.spacing(tunnel);
-        let mut field = Self {
-            n,
-            full,
-            inv_h: h.map(|h| 1.0 / h),
-            origin: tunnel.min(),
-            mean,
-            diffusivity: cfg.diffusivity,
-            dt,
-            field: vec![mean; len],
-            next: vec![mean; len],
-            corner_noise,
-            noise_decay,
-            noise_kick,
-            faces: face_weights(full),
-            mirrors: wall_mirrors(full),
-            walls: wall_nodes(full),
-            rng,
-        };
-        field.apply_boundary();
-        field
+        Self {
+            grid: WindGrid {
+                n,
+                full,
+                inv_h: h.map(|h| 1.0 / h),
+                origin: tunnel.min(),
+                field: vec![mean; len],
+            },
+            stepper: WindStepper {
+                mean,
+                diffusivity: cfg.diffusivity,
+                dt,
+                staged: vec![mean; len],
+                next: vec![mean; len],
+                corner_noise,
+                noise_decay,
+                noise_kick,
+                faces: face_weights(full),
+                mirrors: wall_mirrors(full),
+                walls: wall_nodes(full),
+                rng,
+            },
+        }
     }
 
     /// Advances the field by one time step.
     pub fn step(&mut self) {
-        for q in self.corner_noise.iter_mut().flatten() {
-            let xi: f64 = self.rng.sample(StandardNormal);
-            *q = self.noise_decay * *q + self.noise_kick * xi;
-        }
-        self.apply_boundary();
-        self.advect_diffuse();
-        for &(i, c) in &self.walls {
-            self.field[i][c] = 0.0;
-        }
+        self.stepper.prepare(&self.grid);
+        self.take_prepared();
     }
 
+    /// Velocity at `p` (trilinear between nodes; `p` is clamped into the tunnel), m/s.
+    #[inline(always)]
+    pub fn velocity_at(&self, p: [f64; 3]) -> [f64; 3] {
+        self.grid.velocity_at(p)
+    }
+
+    /// The current grid, and a handle that computes the next step from it meanwhile (for
+    /// [`WindField::take_prepared`] to put in place).
+    pub(crate) fn split(&mut self) -> (&WindGrid, NextWind<'_>) {
+        (&self.grid, NextWind(&mut self.stepper))
+    }
+
+    /// The current grid.
+    pub(crate) fn grid(&self) -> &WindGrid {
+        &self.grid
+    }
+
+    /// Makes the step last computed by [`NextWind::prepare`] the current grid.
+    pub(crate) fn take_prepared(&mut self) {
+        std::mem::swap(&mut self.grid.field, &mut self.stepper.next);
+    }
+}
+
+/// Computes the wind's next step beside readers of the current [`WindGrid`].
+pub(crate) struct NextWind<'a>(&'a mut WindStepper);
+
+impl NextWind<'_> {
+    /// Computes the step after `now` (the grid it was split from).
+    pub fn prepare(&mut self, now: &WindGrid) {
+        self.0.prepare(now);
+    }
+}
+
+impl WindGrid {
     /// Velocity at `p` (trilinear between nodes; `p` is clamped into the tunnel), m/s.
     ///
     /// Evaluated as seven nested linear interpolations (four along x, two along y, one along z)
@@ -261,8 +310,26 @@ impl WindField {
         );
         lerp(lerp(x00, x10, t[1]), lerp(x01, x11, t[1]), t[2])
     }
+}
 
-    /// Sets every face node read by the interior stencil to the mean plus interpolated noise.
+impl WindStepper {
+    /// Computes into `next` the field one time step after `now`: the boundary noise advances,
+    /// sets the halo, and the interior takes one step of the PDE.
+    fn prepare(&mut self, now: &WindGrid) {
+        for q in self.corner_noise.iter_mut().flatten() {
+            let xi: f64 = self.rng.sample(StandardNormal);
+            *q = self.noise_decay * *q + self.noise_kick * xi;
+        }
+        self.staged.copy_from_slice(&now.field);
+        self.apply_boundary();
+        self.advect_diffuse(now);
+        for &(i, c) in &self.walls {
+            self.next[i][c] = 0.0;
+        }
+    }
+
+    /// Sets every face node of `staged` read by the interior stencil to the mean plus
+    /// interpolated noise, and the halo behind each wall to the mirror image.
     fn apply_boundary(&mut self) {
         let q = &self.corner_noise;
         for (idx, corners) in &self.faces {
@@ -273,21 +340,22 @@ impl WindField {
                 v[1] += w * q[1];
                 v[2] += w * q[2];
             }
-            self.field[*idx] = v;
+            self.staged[*idx] = v;
         }
         for &(halo, mirror, c) in &self.mirrors {
-            self.field[halo][c] = -self.field[mirror][c];
+            self.staged[halo][c] = -self.staged[mirror][c];
         }
     }
 
-    /// One forward-Euler step of `∂u/∂t = −(u·∇)u + K∇²u` on the interior nodes.
-    fn advect_diffuse(&mut self) {
-        let [nx, ny, nz] = self.n;
-        let (sy, sz) = (self.full[0], self.full[0] * self.full[1]);
-        let inv2h = self.inv_h.map(|g| 0.5 * g);
-        let k_inv_h2 = self.inv_h.map(|g| self.diffusivity * g * g);
+    /// One forward-Euler step of `∂u/∂t = −(u·∇)u + K∇²u` from `staged` into the interior
+    /// nodes of `next`, on `grid`'s geometry.
+    fn advect_diffuse(&mut self, grid: &WindGrid) {
+        let [nx, ny, nz] = grid.n;
+        let (sy, sz) = (grid.full[0], grid.full[0] * grid.full[1]);
+        let inv2h = grid.inv_h.map(|g| 0.5 * g);
+        let k_inv_h2 = grid.inv_h.map(|g| self.diffusivity * g * g);
         let dt = self.dt;
-        let f = &self.field;
+        let f = &self.staged;
         for kz in 1..=nz {
             for jy in 1..=ny {
                 let row = kz * sz + jy * sy;
@@ -316,9 +384,6 @@ impl WindField {
                 }
             }
         }
-        // Only interior nodes are read before `apply_boundary` rewrites the faces, so the
-        // buffers can simply trade places.
-        std::mem::swap(&mut self.field, &mut self.next);
     }
 }
 
@@ -505,7 +570,7 @@ mod tests {
     #[test]
     fn interpolation_reproduces_a_linear_field_exactly() {
         let mut f = field(&WindConfig::default(), 0.01, 1);
-        let [fx, fy, fz] = f.full;
+        let [fx, fy, fz] = f.grid.full;
         let lin = |x: f64, y: f64, z: f64| [0.2 + 0.3 * x - 0.1 * y, 0.05 * z - 0.2 * x, x + y + z];
         for k in 0..fz {
             for j in 0..fy {
@@ -513,9 +578,9 @@ mod tests {
                     // Node (i, j, k) of the halo grid sits one spacing below the tunnel corner.
                     let pos: [f64; 3] = std::array::from_fn(|a| {
                         let idx = [i, j, k][a] as f64 - 1.0;
-                        f.origin[a] + idx / f.inv_h[a]
+                        f.grid.origin[a] + idx / f.grid.inv_h[a]
                     });
-                    f.field[(k * fy + j) * fx + i] = lin(pos[0], pos[1], pos[2]);
+                    f.grid.field[(k * fy + j) * fx + i] = lin(pos[0], pos[1], pos[2]);
                 }
             }
         }
@@ -545,7 +610,7 @@ mod tests {
         let series: Vec<f64> = (0..steps)
             .map(|_| {
                 f.step();
-                f.corner_noise[0][0]
+                f.stepper.corner_noise[0][0]
             })
             .collect();
         let n = series.len() as f64;
