@@ -75,7 +75,9 @@ fn bench(c: &mut Criterion) {
         g.bench_function(format!("own_plume_1s/{name}"), |b| {
             b.iter_batched(
                 || base.clone(),
-                |(mut plume, mut flights)| fly_together(&mut plume, &mut flights, ticks, &()),
+                |(mut plume, mut flights)| {
+                    fly_together(&mut plume, &mut flights, ticks, false, &())
+                },
                 BatchSize::SmallInput,
             )
         });
@@ -86,7 +88,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("shared_100_agents_1s", |b| {
         b.iter_batched(
             || base.clone(),
-            |(mut plume, mut flights)| fly_together(&mut plume, &mut flights, 100, &()),
+            |(mut plume, mut flights)| fly_together(&mut plume, &mut flights, 100, true, &()),
             BatchSize::SmallInput,
         )
     });

@@ -155,6 +155,10 @@ pub fn simulate_streaming<T: Send, E: From<ScenarioError>>(
         (flights.start / per_plume, flights.end.div_ceil(per_plume))
     };
     let chunk = 2 * rayon::current_num_threads();
+    // With fewer plume groups than threads, and no other work on the pool (this is not one of
+    // its tasks), some threads would idle: give them the plume steps.
+    let split_step = groups - first_group < rayon::current_num_threads()
+        && rayon::current_thread_index().is_none();
     let fly = |g: usize| -> Result<T, ScenarioError> {
         let first = (g * per_plume).max(flights.start);
         let last = ((g + 1) * per_plume).min(flights.end);
@@ -165,6 +169,7 @@ pub fn simulate_streaming<T: Send, E: From<ScenarioError>>(
             seed,
             g as u64,
             first..last,
+            split_step,
             progress,
         )?;
         Ok(encode(records))
@@ -213,7 +218,12 @@ pub fn validate_flight(scenario: &Scenario) -> Result<(), ScenarioError> {
     scenario.flight.validate(scenario.dt, &scenario.tunnel)
 }
 
-/// Flies flights `indices` together in plume realisation `realisation` until all have ended.
+/// Flies flights `indices` together in plume realisation `realisation` until all have ended
+/// (`split_step` as in [`fly_together`]).
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the group's scenario, condition, release, seed, realisation and flights, and how to step it"
+)]
 fn fly_group(
     scenario: &Scenario,
     condition: Condition,
@@ -221,6 +231,7 @@ fn fly_group(
     seed: u64,
     realisation: u64,
     indices: std::ops::Range<usize>,
+    split_step: bool,
     progress: &dyn Progress,
 ) -> Result<Vec<FlightRecord>, ScenarioError> {
     let mut flights: Vec<Flight> = indices
@@ -233,7 +244,7 @@ fn fly_group(
         })
         .collect::<Result<_, _>>()?;
     let mut plume = Plume::new(&scenario.plume_setup(), condition, seed, realisation);
-    fly_together(&mut plume, &mut flights, u64::MAX, progress);
+    fly_together(&mut plume, &mut flights, u64::MAX, split_step, progress);
     // Every flight has an outcome here, so `finish` returns `Some` for each.
     Ok(flights.into_iter().filter_map(Flight::finish).collect())
 }
@@ -243,14 +254,18 @@ fn fly_group(
 /// concentration query and one flight step each) while the plume computes its next step.
 /// Returns the number of flight steps taken. `progress` advances by one per flight that ends.
 ///
-/// The flights are split between the two reads of [`Plume::step_beside`], which run on two
-/// threads beside the two halves of the plume's step. The split follows the threads' timings
-/// tick by tick so that both finish together; it changes who computes what, never what is
-/// computed.
+/// With `split_step`, the flights are split between the two reads of [`Plume::step_beside`],
+/// which run on two threads beside the two halves of the plume's step; the split follows the
+/// threads' timings tick by tick so that both finish together. It changes who computes what,
+/// never what is computed, and it pays only when a thread of the pool would otherwise idle:
+/// with every thread busy flying other groups, handing half-steps between them costs more than
+/// it saves (about 14 % more CPU for one-flight groups), so the flights then step first and the
+/// plume after, on this thread.
 pub fn fly_together(
     plume: &mut Plume,
     flights: &mut [Flight],
     ticks: u64,
+    split_step: bool,
     progress: &dyn Progress,
 ) -> u64 {
     let mut steps = 0;
@@ -266,9 +281,14 @@ pub fn fly_together(
             break;
         }
         steps += active.len() as u64;
+        let (points_a, conc_a, points_b, conc_b) = &mut scratch;
+        if !split_step {
+            step_flights(plume.now(), &mut active, points_a, conc_a, progress);
+            plume.step();
+            continue;
+        }
         first = first.min(active.len());
         let (one, two) = active.split_at_mut(first);
-        let (points_a, conc_a, points_b, conc_b) = &mut scratch;
         let start = std::time::Instant::now();
         let (done_one, done_two) = plume.step_beside(
             |now| {
