@@ -272,11 +272,10 @@ pub fn fly_together(
     // Flights stepped by the first read; the rest by the second.
     let mut first = flights.len() / 2;
     let mut scratch = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    // The flights still flying, as of the start of each tick.
+    let mut active: Vec<&mut Flight> = flights.iter_mut().collect();
     for _ in 0..ticks {
-        let mut active: Vec<&mut Flight> = flights
-            .iter_mut()
-            .filter(|f| f.outcome().is_none())
-            .collect();
+        active.retain(|f| f.outcome().is_none());
         if active.is_empty() {
             break;
         }
