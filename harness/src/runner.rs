@@ -179,7 +179,11 @@ pub fn simulate_streaming<T: Send, E: From<ScenarioError>>(
     loop {
         let end = (start + chunk).min(groups);
         let previous = std::mem::take(&mut done);
-        let fly_chunk = || (start..end).into_par_iter().map(&fly).collect::<Vec<_>>();
+        // On a thread of the pool even when the chunk is one group, which rayon would run on
+        // the calling thread: a plume step split across two threads then hands work between two
+        // of the pool's threads, instead of from outside the pool and back every tick.
+        let fly_chunk =
+            || rayon::scope(|_| (start..end).into_par_iter().map(&fly).collect::<Vec<_>>());
         let (flown, written) = if rayon::current_thread_index().is_some() {
             // Called from inside the pool (e.g. one of a fit's parallel runs): a helper thread
             // waiting on the pool would block this worker while the pool waits on it, so the
@@ -410,7 +414,7 @@ pub fn flights_table(records: &[FlightRecord]) -> Table {
         )
         .with(
             "relative_time",
-            Values::Float(records.iter().map(|r| r.relative_time).collect()),
+            Values::optional_floats(records.iter().map(|r| r.relative_time)),
         )
 }
 
