@@ -201,7 +201,7 @@ pub fn compete_table(rows: &[CompeteRow]) -> Table {
         .with("ci_high", f(&|r| r.ci_high))
         .with(
             "relative_time_median",
-            Values::Float(rows.iter().map(|r| r.relative_time_median).collect()),
+            Values::optional_floats(rows.iter().map(|r| r.relative_time_median)),
         )
 }
 

@@ -427,15 +427,15 @@ pub fn flights_table(flights: &[FlightSummary]) -> Table {
         )
         .with(
             "mean_eer",
-            Values::Float(flights.iter().map(|f| f.mean_eer).collect()),
+            Values::optional_floats(flights.iter().map(|f| f.mean_eer)),
         )
         .with(
             "near_eer",
-            Values::Float(flights.iter().map(|f| f.near_eer).collect()),
+            Values::optional_floats(flights.iter().map(|f| f.near_eer)),
         )
         .with(
             "far_eer",
-            Values::Float(flights.iter().map(|f| f.far_eer).collect()),
+            Values::optional_floats(flights.iter().map(|f| f.far_eer)),
         )
         .with(
             "n_samples",

@@ -402,7 +402,7 @@ pub fn stats_table(all: &[PlumeStats]) -> Table {
         .flat_map(|s| s.probes.iter().map(move |p| (s.condition, p)))
         .collect();
     let f = |g: &dyn Fn(&ProbeStats) -> Option<f64>| {
-        Values::Float(rows.iter().map(|(_, p)| g(p)).collect())
+        Values::optional_floats(rows.iter().map(|(_, p)| g(p)))
     };
     Table::new(&PLUME_STATS)
         .with("condition", condition_values(rows.iter().map(|r| r.0)))

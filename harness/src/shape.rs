@@ -252,7 +252,7 @@ pub static FLIGHT_SHAPE: Schema = Schema {
 
 /// The summaries as a [`FLIGHT_SHAPE`] table, one row per summary.
 pub fn shape_table(rows: &[ShapeSummary]) -> Table {
-    let f = |g: &dyn Fn(&ShapeSummary) -> Option<f64>| Values::Float(rows.iter().map(g).collect());
+    let f = |g: &dyn Fn(&ShapeSummary) -> Option<f64>| Values::optional_floats(rows.iter().map(g));
     let share = |a: usize| f(&|r: &ShapeSummary| r.position_share.map(|s| s[a]));
     Table::new(&FLIGHT_SHAPE)
         .with(

@@ -691,7 +691,7 @@ pub fn segmentation_table(r: &StudyResults) -> Table {
         rows.push((s.condition, "elbow".to_string(), n, &s.paper_score));
     }
     let f =
-        |g: &dyn Fn(&Score) -> Option<f64>| Values::Float(rows.iter().map(|r| g(r.3)).collect());
+        |g: &dyn Fn(&Score) -> Option<f64>| Values::optional_floats(rows.iter().map(|r| g(r.3)));
     Table::new(&SEGMENTATION)
         .with("condition", condition_values(rows.iter().map(|r| r.0)))
         .with(

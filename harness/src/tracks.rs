@@ -13,6 +13,7 @@ use crate::table::parquet_file::{Cell, cell};
 use crate::table::{Column, Digits, Format, Kind, Schema, Table, Values, integer_id};
 use arrow_array::RecordBatchReader;
 use mothnav_navigator::Phase;
+use rayon::prelude::*;
 use std::borrow::Cow;
 use std::collections::HashMap;
 use std::fmt;
@@ -867,6 +868,16 @@ fn phase_code(phase: Phase) -> u8 {
     }
 }
 
+/// Where a real column of [`TRACKS`] comes from in a [`Track`].
+#[derive(Clone, Copy)]
+enum Real {
+    Time,
+    /// Component k of the position.
+    Position(usize),
+    /// Component k of the velocity.
+    Velocity(usize),
+}
+
 /// The tracks as a [`TRACKS`] table: the optional columns that every track has.
 pub fn tracks_table<'a>(tracks: impl Iterator<Item = &'a Track> + Clone) -> Table {
     let mut any = false;
@@ -880,26 +891,38 @@ pub fn tracks_table<'a>(tracks: impl Iterator<Item = &'a Track> + Clone) -> Tabl
     }
     let rows: usize = tracks.clone().map(Track::len).sum();
     let ids = flight_ids(tracks.clone(), rows);
-    let per_sample = |f: &dyn Fn(&Track, usize) -> f64| -> Values {
-        let mut v = Vec::with_capacity(rows);
-        for t in tracks.clone() {
-            v.extend((0..t.len()).map(|i| Some(f(t, i))));
-        }
-        Values::Float(v)
-    };
-    let mut table = Table::new(&TRACKS)
-        .with("flight", ids)
-        .with("t", per_sample(&|t, i| t.t[i]))
-        .with("x", per_sample(&|t, i| t.pos[i][0]))
-        .with("y", per_sample(&|t, i| t.pos[i][1]))
-        .with("z", per_sample(&|t, i| t.pos[i][2]));
     let (vel, phase, odor, condition) = (any && vel, any && phase, any && odor, any && condition);
-    if vel {
-        let v = |t: &Track, i: usize, k: usize| t.vel.as_ref().map_or(0.0, |v| v[i][k]);
-        table = table
-            .with("vx", per_sample(&|t, i| v(t, i, 0)))
-            .with("vy", per_sample(&|t, i| v(t, i, 1)))
-            .with("vz", per_sample(&|t, i| v(t, i, 2)));
+    // The real columns hold most of the bytes: they are built in parallel, each in a loop
+    // of its own over the samples.
+    let each: Vec<&Track> = tracks.clone().collect();
+    let column = |&(name, real): &(&'static str, Real)| -> (&'static str, Values) {
+        let mut v = Vec::with_capacity(rows);
+        for t in &each {
+            match (real, &t.vel) {
+                (Real::Time, _) => v.extend_from_slice(&t.t),
+                (Real::Position(k), _) => v.extend(t.pos.iter().map(|p| p[k])),
+                (Real::Velocity(k), Some(vel)) => v.extend(vel.iter().map(|u| u[k])),
+                (Real::Velocity(_), None) => v.extend(std::iter::repeat_n(0.0, t.len())),
+            }
+        }
+        (name, Values::Float(v))
+    };
+    let reals = [
+        ("t", Real::Time),
+        ("x", Real::Position(0)),
+        ("y", Real::Position(1)),
+        ("z", Real::Position(2)),
+        ("vx", Real::Velocity(0)),
+        ("vy", Real::Velocity(1)),
+        ("vz", Real::Velocity(2)),
+    ];
+    let reals: Vec<(&str, Values)> = reals[..if vel { 7 } else { 4 }]
+        .par_iter()
+        .map(column)
+        .collect();
+    let mut table = Table::new(&TRACKS).with("flight", ids);
+    for (name, values) in reals {
+        table = table.with(name, values);
     }
     if phase {
         let mut codes = Vec::with_capacity(rows);

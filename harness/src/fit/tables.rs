@@ -272,12 +272,7 @@ impl Report {
     /// numbers and its reason in `note`.
     pub fn anderson_darling_table(&self) -> Table {
         let ok = |g: &dyn Fn(&AndersonDarling) -> f64| {
-            Values::Float(
-                self.tests
-                    .iter()
-                    .map(|t| t.result.as_ref().ok().map(g))
-                    .collect(),
-            )
+            Values::optional_floats(self.tests.iter().map(|t| t.result.as_ref().ok().map(g)))
         };
         let mut table = Table::new(&ANDERSON_DARLING)
             .with(

@@ -60,13 +60,15 @@ pub fn rows(table: &Table, rows: Range<usize>, out: &mut Vec<u8>) {
                     out.extend_from_slice(levels[usize::from(codes[row])].as_bytes());
                 }
                 Values::Bool(v) => out.push(if v[row] { b'1' } else { b'0' }),
-                Values::Float(v) => match v[row].filter(|x| x.is_finite()) {
-                    None => {}
-                    Some(x) => match kind {
-                        Kind::Float(Digits::Fixed(n)) => push_fixed(out, x, n, scale),
-                        _ => push_shortest(out, x, &mut ryu),
-                    },
-                },
+                Values::Float(v) => {
+                    let x = v[row];
+                    if x.is_finite() {
+                        match kind {
+                            Kind::Float(Digits::Fixed(n)) => push_fixed(out, x, n, scale),
+                            _ => push_shortest(out, x, &mut ryu),
+                        }
+                    }
+                }
             }
         }
         out.push(b'\n');
@@ -409,7 +411,7 @@ mod tests {
     fn text_ids_and_undefined_values() {
         let table = Table::new(&SCHEMA)
             .with("id", Values::ids(["a", "07"].into_iter()))
-            .with("t", Values::Float(vec![None, Some(f64::NAN)]));
+            .with("t", Values::optional_floats([None, Some(f64::NAN)]));
         assert_eq!(text(&table), "id,t\na,\n07,\n");
     }
 }

@@ -175,8 +175,9 @@ pub enum Values {
     },
     /// Booleans.
     Bool(Vec<bool>),
-    /// Reals; `None` (or a non-finite value) is an empty cell / null.
-    Float(Vec<Option<f64>>),
+    /// Reals; a non-finite value (NaN for one that is undefined) is an empty cell / null.
+    /// A plain `f64` rather than an `Option`: tracks are millions of them.
+    Float(Vec<f64>),
 }
 
 impl Values {
@@ -189,9 +190,14 @@ impl Values {
         }
     }
 
-    /// Reals that are all defined.
+    /// Reals (a non-finite one is undefined).
     pub fn floats(values: impl IntoIterator<Item = f64>) -> Values {
-        Values::Float(values.into_iter().map(Some).collect())
+        Values::Float(values.into_iter().collect())
+    }
+
+    /// Reals of which `None` (or a non-finite value) is undefined.
+    pub fn optional_floats(values: impl IntoIterator<Item = Option<f64>>) -> Values {
+        Values::Float(values.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect())
     }
 
     /// Number of values.
