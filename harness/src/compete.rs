@@ -5,7 +5,8 @@
 //! rate (flights reaching the source) with its 95 % Wilson score interval, and the median
 //! relative time `T/τ` of the successful flights (MothPy's relative navigation time, see
 //! [`crate::flight`]). Every cell uses the same seed, so the strategies meet the same plume
-//! realisations (common random numbers) and their differences are not plume luck.
+//! realisations (common random numbers) and their differences are not plume luck; at each
+//! meander they fly together, so each realisation is computed once for all four.
 
 use crate::condition::Condition;
 use crate::error::{ScenarioError, check_count};
@@ -97,14 +98,26 @@ pub fn compete(
     let (flights, seed) = (*flights, *seed);
     let mut rows = Vec::with_capacity(meanders.len() * Preset::ALL.len());
     for &meander in meanders {
-        for strategy in Preset::ALL {
-            let mut scenario = base.clone();
-            scenario.wind.turbulence_intensity = meander;
-            scenario.flight.strategy = strategy;
-            scenario.flight.navigator = None;
-            scenario.validate()?;
-            let records =
-                runner::simulate(&scenario, Condition::Undisturbed, flights, seed, progress)?;
+        // The strategies fly together, each flight i of every one in plume realisation i.
+        let scenarios = Preset::ALL
+            .iter()
+            .map(|&strategy| {
+                let mut scenario = base.clone();
+                scenario.wind.turbulence_intensity = meander;
+                scenario.flight.strategy = strategy;
+                scenario.flight.navigator = None;
+                scenario.validate().map(|()| scenario)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let per_strategy = runner::simulate_variants(
+            &scenarios,
+            Condition::Undisturbed,
+            runner::Release::Cage,
+            flights,
+            seed,
+            progress,
+        )?;
+        for (strategy, records) in Preset::ALL.into_iter().zip(per_strategy) {
             let successes = records
                 .iter()
                 .filter(|r| r.outcome == Outcome::Source)

@@ -14,7 +14,7 @@ use crate::wind::{WindConfig, WindField, WindGrid};
 
 /// What a plume needs of a validated scenario: the time step, the tunnel and the flow and
 /// source settings.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlumeSetup<'a> {
     /// Simulation time step, s.
     pub dt: f64,
@@ -211,7 +211,7 @@ impl Plume {
 
     /// Odour concentration at `p`, mass/m³.
     pub fn concentration_at(&self, p: [f64; 3]) -> f64 {
-        self.index.concentration(p)
+        self.now().concentration_at(p)
     }
 
     /// Concentrations at many points at once, as [`PlumeNow::concentrations`].
@@ -219,7 +219,7 @@ impl Plume {
     /// # Panics
     /// If `points` and `out` differ in length.
     pub fn concentrations(&self, points: &[[f64; 3]], out: &mut [f64]) {
-        self.index.concentrations(points, out);
+        self.now().concentrations(points, out);
     }
 
     /// Number of puffs alive.
@@ -251,7 +251,7 @@ impl Plume {
                     ]
                 })
             })
-            .map(|p| self.index.concentration(p))
+            .map(|p| self.concentration_at(p))
             .collect()
     }
 }

@@ -8,6 +8,11 @@
 //! are collected in index order, so the output is identical for any thread count. Flights take
 //! off from the scenario's release cage, each at its own point ([`simulate`]), or all from one
 //! given point ([`simulate_from`]).
+//!
+//! Variants of one scenario that differ only in their flights (a fit's models, a competition's
+//! strategies) can fly together ([`simulate_variants`]): flight `i` of every variant then flies
+//! in the one plume of its realisation, stepped once for all of them. A flight does not depend
+//! on its plume companions, so each variant's records are the ones it gets alone.
 
 use crate::condition::Condition;
 use crate::error::ScenarioError;
@@ -124,9 +129,90 @@ pub fn simulate_streaming<T: Send, E: From<ScenarioError>>(
     seed: u64,
     progress: &dyn Progress,
     encode: impl Fn(Vec<FlightRecord>) -> T + Sync,
+    sink: impl FnMut(T) -> Result<(), E>,
+) -> Result<(), E> {
+    stream(
+        &[scenario],
+        condition,
+        release,
+        flights,
+        seed,
+        progress,
+        encode,
+        sink,
+    )
+}
+
+/// As [`simulate`] or [`simulate_from`] (by `release`) for each of `variants`, which must share
+/// their plume settings and `flight.flights_per_plume` and may differ in everything else (the
+/// flights' and sensors' settings): flight `i` of every variant flies in the same plume
+/// realisation as alone, and each realisation is computed once for all of them. Returns each
+/// variant's records, in the order of `variants`: the same as [`simulate`] of each alone.
+pub fn simulate_variants(
+    variants: &[Scenario],
+    condition: Condition,
+    release: Release,
+    flights: usize,
+    seed: u64,
+    progress: &dyn Progress,
+) -> Result<Vec<Vec<FlightRecord>>, ScenarioError> {
+    let variants: Vec<&Scenario> = variants.iter().collect();
+    let mut records: Vec<Vec<FlightRecord>> = variants.iter().map(|_| Vec::new()).collect();
+    stream(
+        &variants,
+        condition,
+        release,
+        0..flights,
+        seed,
+        progress,
+        |group| group,
+        |group| {
+            // A group holds its flights variant by variant, as many of each.
+            let per_variant = group.len() / records.len();
+            let mut group = group.into_iter();
+            for own in &mut records {
+                own.extend(group.by_ref().take(per_variant));
+            }
+            Ok::<(), ScenarioError>(())
+        },
+    )?;
+    Ok(records)
+}
+
+/// [`simulate_streaming`] of flights of every one of `variants` (at least one), which share
+/// one plume (as [`simulate_variants`]): each group's records come variant by variant.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "simulate_streaming's settings and stages, for several scenarios"
+)]
+fn stream<T: Send, E: From<ScenarioError>>(
+    variants: &[&Scenario],
+    condition: Condition,
+    release: Release,
+    flights: std::ops::Range<usize>,
+    seed: u64,
+    progress: &dyn Progress,
+    encode: impl Fn(Vec<FlightRecord>) -> T + Sync,
     mut sink: impl FnMut(T) -> Result<(), E>,
 ) -> Result<(), E> {
-    validate_flight(scenario)?;
+    let Some(&scenario) = variants.first() else {
+        return Ok(());
+    };
+    for (k, variant) in variants.iter().enumerate() {
+        validate_flight(variant)?;
+        if variant.plume_setup() != scenario.plume_setup()
+            || variant.flight.flights_per_plume != scenario.flight.flights_per_plume
+        {
+            return Err(ScenarioError::Invalid {
+                key: "variants".into(),
+                message: format!(
+                    "variant {k} has other plume settings (dt, tunnel, wind, wake, puffs) or \
+                     flights per plume than the first, so they cannot fly together"
+                ),
+            }
+            .into());
+        }
+    }
     if flights.len() > MAX_FLIGHTS {
         return Err(ScenarioError::Invalid {
             key: "flights".into(),
@@ -163,7 +249,7 @@ pub fn simulate_streaming<T: Send, E: From<ScenarioError>>(
         let first = (g * per_plume).max(flights.start);
         let last = ((g + 1) * per_plume).min(flights.end);
         let records = fly_group(
-            scenario,
+            variants,
             condition,
             release,
             seed,
@@ -222,14 +308,15 @@ pub fn validate_flight(scenario: &Scenario) -> Result<(), ScenarioError> {
     scenario.flight.validate(scenario.dt, &scenario.tunnel)
 }
 
-/// Flies flights `indices` together in plume realisation `realisation` until all have ended
-/// (`split_step` as in [`fly_together`]).
+/// Flies flights `indices` of every one of `variants` together in plume realisation
+/// `realisation` (the plume of the first variant, which all share) until all have ended
+/// (`split_step` as in [`fly_together`]); the records come variant by variant.
 #[allow(
     clippy::too_many_arguments,
-    reason = "the group's scenario, condition, release, seed, realisation and flights, and how to step it"
+    reason = "the group's scenarios, condition, release, seed, realisation and flights, and how to step it"
 )]
 fn fly_group(
-    scenario: &Scenario,
+    variants: &[&Scenario],
     condition: Condition,
     release: Release,
     seed: u64,
@@ -238,8 +325,10 @@ fn fly_group(
     split_step: bool,
     progress: &dyn Progress,
 ) -> Result<Vec<FlightRecord>, ScenarioError> {
-    let mut flights: Vec<Flight> = indices
-        .map(|i| {
+    let mut flights: Vec<Flight> = variants
+        .iter()
+        .flat_map(|&scenario| indices.clone().map(move |i| (scenario, i)))
+        .map(|(scenario, i)| {
             let takeoff = match release {
                 Release::Cage => scenario.flight.takeoff_point(seed, i),
                 Release::At(p) => p,
@@ -247,7 +336,7 @@ fn fly_group(
             Flight::new(&scenario.flight_setup(), condition, takeoff, seed, i)
         })
         .collect::<Result<_, _>>()?;
-    let mut plume = Plume::new(&scenario.plume_setup(), condition, seed, realisation);
+    let mut plume = Plume::new(&variants[0].plume_setup(), condition, seed, realisation);
     fly_together(&mut plume, &mut flights, u64::MAX, split_step, progress);
     // Every flight has an outcome here, so `finish` returns `Some` for each.
     Ok(flights.into_iter().filter_map(Flight::finish).collect())
@@ -275,7 +364,8 @@ pub fn fly_together(
     let mut steps = 0;
     // Flights stepped by the first read; the rest by the second.
     let mut first = flights.len() / 2;
-    let mut scratch = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    // One per read, so that the two reads of a split step never share one.
+    let (mut scratch_a, mut scratch_b) = (Queries::default(), Queries::default());
     // The flights still flying, as of the start of each tick.
     let mut active: Vec<&mut Flight> = flights.iter_mut().collect();
     for _ in 0..ticks {
@@ -284,9 +374,8 @@ pub fn fly_together(
             break;
         }
         steps += active.len() as u64;
-        let (points_a, conc_a, points_b, conc_b) = &mut scratch;
         if !split_step {
-            step_flights(plume.now(), &mut active, points_a, conc_a, progress);
+            step_flights(plume.now(), &mut active, &mut scratch_a, progress);
             plume.step();
             continue;
         }
@@ -296,12 +385,12 @@ pub fn fly_together(
         let (done_one, done_two) = plume.step_beside(
             |now| {
                 let begun = start.elapsed();
-                step_flights(now, one, points_a, conc_a, progress);
+                step_flights(now, one, &mut scratch_a, progress);
                 (begun, start.elapsed())
             },
             |now| {
                 let begun = start.elapsed();
-                step_flights(now, two, points_b, conc_b, progress);
+                step_flights(now, two, &mut scratch_b, progress);
                 (begun, start.elapsed())
             },
         );
@@ -322,13 +411,18 @@ pub fn fly_together(
     steps
 }
 
-/// One tick of `flights` on `now`: their concentrations in one batch (`points`, `conc`:
-/// scratch), then one step each.
+/// The buffers of one batch of concentration queries, kept from tick to tick.
+#[derive(Default)]
+struct Queries {
+    points: Vec<[f64; 3]>,
+    conc: Vec<f64>,
+}
+
+/// One tick of `flights` on `now`: their concentrations in one batch, then one step each.
 fn step_flights(
     now: PlumeNow<'_>,
     flights: &mut [&mut Flight],
-    points: &mut Vec<[f64; 3]>,
-    conc: &mut Vec<f64>,
+    Queries { points, conc }: &mut Queries,
     progress: &dyn Progress,
 ) {
     points.clear();
@@ -475,6 +569,59 @@ mod tests {
         b.flight.flights_per_plume = 3;
         let shared = simulate(&b, Condition::Undisturbed, 3, 7, &()).unwrap();
         assert_eq!(own[0].track, shared[0].track);
+    }
+
+    #[test]
+    fn variants_flown_together_get_what_each_gets_alone() {
+        // Three variants that differ in their flights only (strategy, acceleration bound,
+        // sensor noise), two flights a plume: flown together, each variant's records are those
+        // of its own run, in both flow conditions and from the cage or one point.
+        let base = short_scenario();
+        let mut carde = base.clone();
+        carde.flight.strategy = mothnav_navigator::Preset::CardeFinalSweeps;
+        carde.flight.navigator = None;
+        let mut noisy = base.clone();
+        noisy.flight.max_acceleration = 1.5;
+        noisy.sensor.concentration.std = 0.2 * noisy.sensor.threshold;
+        let variants = [base, carde, noisy];
+        for condition in [Condition::Undisturbed, Condition::Disturbed] {
+            for release in [Release::Cage, Release::At([1.8, 0.05, 0.0])] {
+                let together = simulate_variants(&variants, condition, release, 5, 3, &()).unwrap();
+                assert_eq!(together.len(), 3);
+                for (variant, records) in variants.iter().zip(&together) {
+                    let alone = match release {
+                        Release::Cage => simulate(variant, condition, 5, 3, &()),
+                        Release::At(p) => simulate_from(variant, condition, p, 5, 3, &()),
+                    }
+                    .unwrap();
+                    assert_eq!(output_bytes(records), output_bytes(&alone));
+                }
+                // The variants do fly differently (else the test would pass vacuously).
+                assert_ne!(output_bytes(&together[0]), output_bytes(&together[1]));
+                assert_ne!(output_bytes(&together[0]), output_bytes(&together[2]));
+            }
+        }
+    }
+
+    #[test]
+    fn variants_with_other_plumes_are_refused() {
+        let base = short_scenario();
+        let mut windier = base.clone();
+        windier.wind.turbulence_intensity = 0.1;
+        let mut grouped = base.clone();
+        grouped.flight.flights_per_plume = 1;
+        for other in [windier, grouped] {
+            let e = simulate_variants(
+                &[base.clone(), other],
+                Condition::Undisturbed,
+                Release::Cage,
+                2,
+                1,
+                &(),
+            )
+            .unwrap_err();
+            assert!(e.to_string().contains("variant 1"), "{e}");
+        }
     }
 
     #[test]

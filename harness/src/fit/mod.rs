@@ -15,7 +15,7 @@
 //! sensor noise (`flight.flights_per_plume` is set to 1 whatever the base scenario says), so a
 //! mean route averages independent runs; run `i` of every configuration flies in the same
 //! realisation `i` (common random numbers: the configurations' differences are the models', not
-//! the plumes'). Flights are
+//! the plumes'), computed once for all the models. Flights are
 //! fitted in parallel and collected in order: the result does not depend on the thread count.
 
 pub mod configs;
@@ -32,13 +32,12 @@ use crate::flight::{FlightRecord, Outcome};
 use crate::kinematics::MIN_SAMPLES;
 use crate::progress::Progress;
 use crate::rng::{Domain, stream_key};
-use crate::runner::simulate_from;
+use crate::runner::{Release, simulate_variants};
 use crate::scenario::Scenario;
 use crate::tracks::Track;
 use configs::{FitConfig, Model};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
-use std::collections::btree_map::Entry;
 use thiserror::Error;
 
 /// Settings of a fit.
@@ -106,12 +105,12 @@ pub enum FitError {
     #[error(transparent)]
     Options(ScenarioError),
     /// The simulator refused a flight (e.g. its release point is outside the tunnel).
-    #[error("flight `{flight}` ({config}): {source}")]
+    #[error("flight `{flight}` ({models}): {source}")]
     Simulation {
         /// The measured flight.
         flight: String,
-        /// The model that was being simulated.
-        config: &'static str,
+        /// The models that were being simulated.
+        models: String,
         /// The simulator's error, naming the key.
         #[source]
         source: Box<ScenarioError>,
@@ -184,40 +183,56 @@ fn fit_one(
     }
     let condition = track.condition.unwrap_or(Condition::Undisturbed);
     let band = (options.band_fraction * n as f64).ceil() as usize;
-    let mut routes: BTreeMap<Model, Vec<[f64; 3]>> = BTreeMap::new();
+    // Every model the configurations need, simulated together: run i of each flies in plume
+    // realisation i, which is computed once for all of them.
+    let mut models: Vec<Model> = options.configs.iter().map(|c| c.model).collect();
+    models.sort();
+    models.dedup();
+    let scenarios: Vec<Scenario> = models
+        .iter()
+        .map(|model| {
+            let mut scenario = model.scenario(base);
+            scenario.flight.flights_per_plume = 1;
+            scenario
+        })
+        .collect();
+    let runs = simulate_variants(
+        &scenarios,
+        condition,
+        Release::At(measured.pos[0]),
+        options.runs,
+        seed,
+        &(),
+    )
+    .map_err(|source| FitError::Simulation {
+        flight: track.flight.clone(),
+        models: models
+            .iter()
+            .map(|m| m.title())
+            .collect::<Vec<_>>()
+            .join("; "),
+        source: Box::new(source),
+    })?;
+    let routes: BTreeMap<Model, Vec<[f64; 3]>> = models
+        .iter()
+        .zip(&runs)
+        .map(|(&model, runs)| {
+            // Like the measured flights, only runs that reached the source count (all runs if
+            // none did).
+            let reached = |r: &&FlightRecord| r.outcome == Outcome::Source;
+            let successful: Vec<&FlightRecord> = runs.iter().filter(reached).collect();
+            let used = if successful.is_empty() {
+                runs.iter().collect()
+            } else {
+                successful
+            };
+            let paths: Vec<&[[f64; 3]]> = used.iter().map(|r| r.track.pos.as_slice()).collect();
+            (model, mean_route::mean_route(&paths, n))
+        })
+        .collect();
     let mut fits = Vec::with_capacity(options.configs.len());
     for &config in &options.configs {
-        let route = match routes.entry(config.model) {
-            Entry::Occupied(e) => e.into_mut(),
-            Entry::Vacant(e) => {
-                let mut scenario = config.model.scenario(base);
-                scenario.flight.flights_per_plume = 1;
-                let runs = simulate_from(
-                    &scenario,
-                    condition,
-                    measured.pos[0],
-                    options.runs,
-                    seed,
-                    &(),
-                )
-                .map_err(|source| FitError::Simulation {
-                    flight: track.flight.clone(),
-                    config: config.model.title(),
-                    source: Box::new(source),
-                })?;
-                // Like the measured flights, only runs that reached the source count (all runs
-                // if none did).
-                let reached = |r: &&FlightRecord| r.outcome == Outcome::Source;
-                let successful: Vec<&FlightRecord> = runs.iter().filter(reached).collect();
-                let used = if successful.is_empty() {
-                    runs.iter().collect()
-                } else {
-                    successful
-                };
-                let paths: Vec<&[[f64; 3]]> = used.iter().map(|r| r.track.pos.as_slice()).collect();
-                e.insert(mean_route::mean_route(&paths, n))
-            }
-        };
+        let route = &routes[&config.model];
         let (m, r) = (
             config.axes.project_all(&measured.pos),
             config.axes.project_all(route),
