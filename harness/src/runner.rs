@@ -57,7 +57,15 @@ pub fn simulate_range(
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<Vec<FlightRecord>, ScenarioError> {
-    collect(scenario, condition, Release::Cage, flights, seed, progress)
+    collect(
+        &[scenario],
+        condition,
+        Release::Cage,
+        flights,
+        seed,
+        progress,
+    )
+    .map(only)
 }
 
 /// As [`simulate`], but every flight starts at rest exactly at `release` (m, source-centred
@@ -71,76 +79,14 @@ pub fn simulate_from(
     progress: &dyn Progress,
 ) -> Result<Vec<FlightRecord>, ScenarioError> {
     collect(
-        scenario,
+        &[scenario],
         condition,
         Release::At(release),
         0..flights,
         seed,
         progress,
     )
-}
-
-/// Every flight's record of flights `flights` of a run, in flight order.
-fn collect(
-    scenario: &Scenario,
-    condition: Condition,
-    release: Release,
-    flights: std::ops::Range<usize>,
-    seed: u64,
-    progress: &dyn Progress,
-) -> Result<Vec<FlightRecord>, ScenarioError> {
-    let mut records = Vec::with_capacity(flights.len().min(1 << 16));
-    simulate_streaming(
-        scenario,
-        condition,
-        release,
-        flights,
-        seed,
-        progress,
-        |group| group,
-        |group| {
-            records.extend(group);
-            Ok::<(), ScenarioError>(())
-        },
-    )?;
-    Ok(records)
-}
-
-/// Most flights one run accepts: more would take years, so a larger number is taken for a typo.
-pub const MAX_FLIGHTS: usize = 1_000_000_000;
-
-/// As [`simulate`] or [`simulate_from`] (by `release`), streaming: flights are handed on as
-/// they finish, in flight order, so memory does not grow with `flights`.
-///
-/// Plume groups are flown a chunk at a time (two per worker thread) in parallel; `encode` runs
-/// on each group's records as soon as the group ends (in parallel too: e.g. formatting its rows
-/// for a file), and `sink` receives the encoded groups one by one in flight order, on the
-/// calling thread, while the next chunk is being flown. An error from `sink` stops the run at
-/// the next group.
-#[allow(
-    clippy::too_many_arguments,
-    reason = "simulate_from's six settings plus the two stages of the stream"
-)]
-pub fn simulate_streaming<T: Send, E: From<ScenarioError>>(
-    scenario: &Scenario,
-    condition: Condition,
-    release: Release,
-    flights: std::ops::Range<usize>,
-    seed: u64,
-    progress: &dyn Progress,
-    encode: impl Fn(Vec<FlightRecord>) -> T + Sync,
-    sink: impl FnMut(T) -> Result<(), E>,
-) -> Result<(), E> {
-    stream(
-        &[scenario],
-        condition,
-        release,
-        flights,
-        seed,
-        progress,
-        encode,
-        sink,
-    )
+    .map(only)
 }
 
 /// As [`simulate`] or [`simulate_from`] (by `release`) for each of `variants`, which must share
@@ -157,12 +103,27 @@ pub fn simulate_variants(
     progress: &dyn Progress,
 ) -> Result<Vec<Vec<FlightRecord>>, ScenarioError> {
     let variants: Vec<&Scenario> = variants.iter().collect();
-    let mut records: Vec<Vec<FlightRecord>> = variants.iter().map(|_| Vec::new()).collect();
-    stream(
-        &variants,
+    collect(&variants, condition, release, 0..flights, seed, progress)
+}
+
+/// Every flight's record of flights `flights` of a run of each of `variants`, in flight order.
+fn collect(
+    variants: &[&Scenario],
+    condition: Condition,
+    release: Release,
+    flights: std::ops::Range<usize>,
+    seed: u64,
+    progress: &dyn Progress,
+) -> Result<Vec<Vec<FlightRecord>>, ScenarioError> {
+    let mut records: Vec<Vec<FlightRecord>> = variants
+        .iter()
+        .map(|_| Vec::with_capacity(flights.len().min(1 << 16)))
+        .collect();
+    simulate_streaming(
+        variants,
         condition,
         release,
-        0..flights,
+        flights,
         seed,
         progress,
         |group| group,
@@ -179,13 +140,29 @@ pub fn simulate_variants(
     Ok(records)
 }
 
-/// [`simulate_streaming`] of flights of every one of `variants` (at least one), which share
-/// one plume (as [`simulate_variants`]): each group's records come variant by variant.
+/// The records of a run of one scenario, from [`collect`]'s one list per variant.
+fn only(mut per_variant: Vec<Vec<FlightRecord>>) -> Vec<FlightRecord> {
+    per_variant.pop().unwrap_or_default()
+}
+
+/// Most flights one run accepts: more would take years, so a larger number is taken for a typo.
+pub const MAX_FLIGHTS: usize = 1_000_000_000;
+
+/// As [`simulate`] or [`simulate_from`] (by `release`), streaming: flights are handed on as
+/// they finish, in flight order, so memory does not grow with `flights`. `variants` is the
+/// scenario, or several that fly together as in [`simulate_variants`] (each group's records
+/// then come variant by variant); none gives no flights.
+///
+/// Plume groups are flown a chunk at a time (two per worker thread) in parallel; `encode` runs
+/// on each group's records as soon as the group ends (in parallel too: e.g. formatting its rows
+/// for a file), and `sink` receives the encoded groups one by one in flight order, on the
+/// calling thread, while the next chunk is being flown. An error from `sink` stops the run at
+/// the next group.
 #[allow(
     clippy::too_many_arguments,
-    reason = "simulate_streaming's settings and stages, for several scenarios"
+    reason = "simulate_from's six settings plus the two stages of the stream"
 )]
-fn stream<T: Send, E: From<ScenarioError>>(
+pub fn simulate_streaming<T: Send, E: From<ScenarioError>>(
     variants: &[&Scenario],
     condition: Condition,
     release: Release,

@@ -110,7 +110,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let bar = progress_bar(args.flights as u64, "flights");
     let (mut total, mut reached) = (0usize, 0usize);
     runner::simulate_streaming(
-        &scenario,
+        &[&scenario],
         args.condition,
         Release::Cage,
         0..args.flights,
