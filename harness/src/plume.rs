@@ -167,11 +167,12 @@ impl Plume {
             read_a(now)
         };
         let puffs = || {
-            // Without a wake the closure is the bare interpolation, inlined into the puff loop.
-            match wake {
-                None => puffs.step(t, tunnel, |p| wind.velocity_at(p)),
-                Some(w) => puffs.step(t, tunnel, |p| local_wind(wind, Some(w), p)),
-            }
+            puffs.step(t, tunnel, |x, y, z, out| {
+                wind.velocities(x, y, z, out);
+                if let Some(w) = wake {
+                    w.add_to_winds(x, y, z, out);
+                }
+            });
             if index_next {
                 next_index.rebuild(puffs, mass);
             }

@@ -135,6 +135,8 @@ pub struct Puffs {
     rng: Rng,
     /// The step's standard normal draws (scratch, kept to reuse its allocation).
     normals: Vec<f64>,
+    /// The step's local wind at each puff, m/s (scratch, as `normals`).
+    winds: Vec<[f64; 3]>,
 }
 
 impl Puffs {
@@ -160,6 +162,7 @@ impl Puffs {
             max_puffs: cfg.max_puffs,
             rng,
             normals: Vec::new(),
+            winds: Vec::new(),
         }
     }
 
@@ -206,20 +209,29 @@ impl Puffs {
     }
 
     /// Releases new puffs at the source, then moves every puff over one step from time `t` with
-    /// the local `wind`, disperses and grows it, and drops those that left `tunnel`.
-    pub fn step(&mut self, t: f64, tunnel: &TunnelConfig, wind: impl Fn([f64; 3]) -> [f64; 3]) {
+    /// the local wind, disperses and grows it, and drops those that left `tunnel`. `winds(x, y,
+    /// z, out)` sets `out[i]` to the local wind at puff `i`, whose centre is (`x[i]`, `y[i]`,
+    /// `z[i]`): all puffs at once, so that a flow term costly per point can batch them.
+    pub fn step(
+        &mut self,
+        t: f64,
+        tunnel: &TunnelConfig,
+        winds: impl FnOnce(&[f64], &[f64], &[f64], &mut [[f64; 3]]),
+    ) {
         self.release(t);
         let (dt, std, growth) = (self.dt, self.step_std, self.growth * self.dt);
-        // The random-walk steps first, in puff order (x, y, z of puff 0, then of puff 1, …), so
-        // that the loop below, with the wind interpolation inlined into it, is free of calls.
+        // The random-walk steps first, in puff order (x, y, z of puff 0, then of puff 1, …), and
+        // the winds, so that the loop below is free of calls.
         let rng = &mut self.rng;
         self.normals.clear();
         self.normals
             .extend((0..3 * self.x.len()).map(|_| rng.sample::<f64, _>(StandardNormal)));
+        self.winds.clear();
+        self.winds.resize(self.x.len(), [0.0; 3]);
+        winds(&self.x, &self.y, &self.z, &mut self.winds);
         let columns = self.x.iter_mut().zip(&mut self.y).zip(&mut self.z);
         let mut all_inside = true;
-        for (((x, y), z), xi) in columns.zip(self.normals.chunks_exact(3)) {
-            let w = wind([*x, *y, *z]);
+        for (((x, y), z), (xi, w)) in columns.zip(self.normals.chunks_exact(3).zip(&self.winds)) {
             *x = *x + w[0] * dt + std * xi[0];
             *y = *y + w[1] * dt + std * xi[1];
             *z = *z + w[2] * dt + std * xi[2];
@@ -469,6 +481,15 @@ mod tests {
     use super::*;
     use crate::rng::{Domain, stream};
 
+    /// [`Puffs::step`] with a wind given point by point.
+    fn step_in(p: &mut Puffs, t: f64, tunnel: &TunnelConfig, wind: impl Fn([f64; 3]) -> [f64; 3]) {
+        p.step(t, tunnel, |x, y, z, out| {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = wind([x[i], y[i], z[i]]);
+            }
+        });
+    }
+
     /// A big tunnel nothing leaves.
     fn open_space() -> TunnelConfig {
         TunnelConfig {
@@ -542,7 +563,7 @@ mod tests {
             let mut p = silent(&cfg, dt, 11);
             inject(&mut p, n, cfg.initial_radius_sq);
             for _ in 0..(t / dt).round() as usize {
-                p.step(0.0, &open_space(), |_| [u, 0.0, 0.0]);
+                step_in(&mut p, 0.0, &open_space(), |_| [u, 0.0, 0.0]);
             }
             let want = 2.0 * k * t;
             let (mx, vx) = mean_var(p.x.iter().copied());
@@ -604,7 +625,7 @@ mod tests {
         };
         let mut p = Puffs::new(&capped, dt, stream(7, Domain::Puffs, 0));
         for i in 0..1000 {
-            p.step(i as f64 * dt, &open_space(), |_| [0.0; 3]);
+            step_in(&mut p, i as f64 * dt, &open_space(), |_| [0.0; 3]);
         }
         assert_eq!(p.len(), 7);
     }
@@ -617,11 +638,11 @@ mod tests {
         let tunnel = TunnelConfig::default();
         // 1 m/s upwind: the upstream wall at x = −0.2 is crossed after 20 steps.
         for _ in 0..19 {
-            p.step(0.0, &tunnel, |_| [-1.0, 0.0, 0.0]);
+            step_in(&mut p, 0.0, &tunnel, |_| [-1.0, 0.0, 0.0]);
         }
         assert!(p.len() > 40);
         for _ in 0..10 {
-            p.step(0.0, &tunnel, |_| [-1.0, 0.0, 0.0]);
+            step_in(&mut p, 0.0, &tunnel, |_| [-1.0, 0.0, 0.0]);
         }
         assert!(p.is_empty());
     }
@@ -634,7 +655,9 @@ mod tests {
         let cfg = PuffConfig::default();
         let mut p = Puffs::new(&cfg, 0.01, stream(12, Domain::Puffs, 0));
         for _ in 0..1500 {
-            p.step(0.0, &tunnel, |q| [0.25, 0.05 * (3.0 * q[0]).sin(), 0.0]);
+            step_in(&mut p, 0.0, &tunnel, |q| {
+                [0.25, 0.05 * (3.0 * q[0]).sin(), 0.0]
+            });
         }
         let mut index = PuffIndex::new(&tunnel);
         index.rebuild(&p, 1.0);

@@ -32,6 +32,9 @@ use std::f64::consts::PI;
 /// Beyond this many core radii squared the Lamb–Oseen core factor is 1 to double precision.
 const CORE_CUTOFF_SQ: f64 = 36.0;
 
+/// Points whose wake perturbation [`Wake::add_to_winds`] computes together.
+const LANES: usize = 4;
+
 /// Most shed vortices alive at once (each adds a term to every wind evaluation).
 pub const MAX_LIVE_VORTICES: usize = 1000;
 
@@ -283,39 +286,103 @@ impl Wake {
 
     /// Velocity the cylinder and its vortex street add at `p` at the current time, m/s.
     pub fn perturbation(&self, p: [f64; 3]) -> [f64; 3] {
-        if p[2] > self.z_top {
-            return [0.0; 3];
-        }
-        let (x, y) = (p[0] - self.centre[0], p[1] - self.centre[1]);
-        let r2 = x * x + y * y;
-        let (mut u, mut v) = if r2 > 0.0 {
-            let k = self.speed * self.radius_sq / (r2 * r2);
-            (-k * (x * x - y * y), -2.0 * k * x * y)
-        } else {
-            (0.0, 0.0)
-        };
-        for w in &self.vortices {
-            let (dx, dy) = (p[0] - w.x, p[1] - w.y);
-            let d2 = dx * dx + dy * dy;
-            if d2 == 0.0 {
-                continue;
-            }
-            let core = if d2 < CORE_CUTOFF_SQ * w.core_sq {
-                1.0 - (-d2 / w.core_sq).exp()
-            } else {
-                1.0
+        self.perturbations([p[0]], [p[1]], [p[2]])[0]
+    }
+
+    /// The local wind at each point (`x[i]`, `y[i]`, `z[i]`) from the mean + meander wind there,
+    /// `winds[i]`: zero inside the cylinder, else `winds[i]` plus [`Wake::perturbation`], bit for
+    /// bit. The points go through the vortex street four at a time.
+    ///
+    /// # Panics
+    /// If the four slices differ in length.
+    pub fn add_to_winds(&self, x: &[f64], y: &[f64], z: &[f64], winds: &mut [[f64; 3]]) {
+        assert!(x.len() == winds.len() && y.len() == winds.len() && z.len() == winds.len());
+        for (start, block) in (0..).step_by(LANES).zip(winds.chunks_mut(LANES)) {
+            // A short last block repeats its first point in the unused lanes.
+            let lane = |c: &[f64]| -> [f64; LANES] {
+                std::array::from_fn(|l| c[start + l.min(block.len() - 1)])
             };
-            let k = w.strength * core / d2;
-            u -= k * dy;
-            v += k * dx;
+            let (px, py, pz) = (lane(x), lane(y), lane(z));
+            let d = self.perturbations(px, py, pz);
+            for (l, w) in block.iter_mut().enumerate() {
+                *w = if self.inside_cylinder([px[l], py[l], pz[l]]) {
+                    [0.0; 3]
+                } else {
+                    [w[0] + d[l][0], w[1] + d[l][1], w[2] + d[l][2]]
+                };
+            }
         }
-        [u, v, 0.0]
+    }
+
+    /// [`Wake::perturbation`] at `L` points at once. Each lane sums the street's vortices in the
+    /// same order as a lone point would; the lanes are independent, so they interleave and
+    /// vectorise, and the Lamb–Oseen core's exponential is evaluated only where some lane is
+    /// close enough to need it.
+    #[inline]
+    fn perturbations<const L: usize>(
+        &self,
+        px: [f64; L],
+        py: [f64; L],
+        pz: [f64; L],
+    ) -> [[f64; 3]; L] {
+        let mut u = [0.0; L];
+        let mut v = [0.0; L];
+        for l in 0..L {
+            let (x, y) = (px[l] - self.centre[0], py[l] - self.centre[1]);
+            let r2 = x * x + y * y;
+            if r2 > 0.0 {
+                let k = self.speed * self.radius_sq / (r2 * r2);
+                u[l] = -k * (x * x - y * y);
+                v[l] = -2.0 * k * x * y;
+            }
+        }
+        for w in &self.vortices {
+            let dx: [f64; L] = std::array::from_fn(|l| px[l] - w.x);
+            let dy: [f64; L] = std::array::from_fn(|l| py[l] - w.y);
+            let d2: [f64; L] = std::array::from_fn(|l| dx[l] * dx[l] + dy[l] * dy[l]);
+            let cutoff = CORE_CUTOFF_SQ * w.core_sq;
+            let mut core = [1.0; L];
+            if d2.iter().any(|&d| d < cutoff) {
+                for l in 0..L {
+                    if d2[l] < cutoff {
+                        core[l] = 1.0 - (-d2[l] / w.core_sq).exp();
+                    }
+                }
+            }
+            // The swirl of lane `l`, which gets nothing from a vortex it sits on.
+            let swirl = |l: usize| {
+                let k = w.strength * core[l] / d2[l];
+                (k * dy[l], k * dx[l])
+            };
+            if d2.contains(&0.0) {
+                for l in (0..L).filter(|&l| d2[l] != 0.0) {
+                    let (du, dv) = swirl(l);
+                    u[l] -= du;
+                    v[l] += dv;
+                }
+            } else {
+                // The usual case, as a loop free of branches.
+                for l in 0..L {
+                    let (du, dv) = swirl(l);
+                    u[l] -= du;
+                    v[l] += dv;
+                }
+            }
+        }
+        std::array::from_fn(|l| {
+            if pz[l] > self.z_top {
+                [0.0; 3]
+            } else {
+                [u[l], v[l], 0.0]
+            }
+        })
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::Rng as _;
 
     fn wake(cfg: &WakeConfig, speed: f64) -> Wake {
         let wind = WindConfig {
@@ -448,5 +515,60 @@ mod tests {
             })
             .max();
         assert_eq!(most, Some(28));
+    }
+
+    #[test]
+    fn winds_added_in_blocks_are_the_pointwise_winds_bit_for_bit() {
+        // Points all over the wake, with the special ones: inside the cylinder, above it, exactly
+        // on a vortex, and NaN; in batches of every length up to a few blocks, so that short
+        // last blocks and every lane position are exercised.
+        // A cylinder 0.6 m tall: the points above z = 0.1 are above it.
+        let cfg = WakeConfig {
+            height: 0.6,
+            ..WakeConfig::default()
+        };
+        let mut wake = wake(&cfg, 0.25);
+        wake.set_time(7.3);
+        let on_vortex = wake.vortices[3];
+        let mut rng = crate::rng::stream(5, crate::rng::Domain::Stats, 0);
+        let mut points: Vec<[f64; 3]> = (0..37)
+            .map(|_| {
+                [
+                    rng.random_range(-0.3..2.8),
+                    rng.random_range(-0.5..0.5),
+                    rng.random_range(-0.5..0.5),
+                ]
+            })
+            .collect();
+        points[2] = [-0.2, 0.01, 0.0];
+        points[5] = [1.0, 0.0, 0.3];
+        points[9] = [on_vortex.x, on_vortex.y, 0.0];
+        points[14] = [f64::NAN, 0.1, 0.0];
+        let base = |p: [f64; 3]| [0.25 + 0.01 * p[1], -0.02 * p[0], 0.003 * p[2]];
+        for n in 0..=points.len() {
+            let p = &points[..n];
+            let column = |a: usize| p.iter().map(|q| q[a]).collect::<Vec<_>>();
+            let mut winds: Vec<[f64; 3]> = p.iter().map(|&q| base(q)).collect();
+            wake.add_to_winds(&column(0), &column(1), &column(2), &mut winds);
+            for (q, w) in p.iter().zip(&winds) {
+                let want = if wake.inside_cylinder(*q) {
+                    [0.0; 3]
+                } else {
+                    let (b, d) = (base(*q), wake.perturbation(*q));
+                    [b[0] + d[0], b[1] + d[1], b[2] + d[2]]
+                };
+                assert_eq!(w.map(f64::to_bits), want.map(f64::to_bits), "{q:?} in {n}");
+            }
+        }
+        // The special points are special: zero inside, the bare base wind above the cylinder,
+        // and finite on the vortex (which adds nothing there).
+        let winds_at = |q: [f64; 3]| {
+            let mut w = [base(q)];
+            wake.add_to_winds(&[q[0]], &[q[1]], &[q[2]], &mut w);
+            w[0]
+        };
+        assert_eq!(winds_at(points[2]), [0.0; 3]);
+        assert_eq!(winds_at(points[5]), base(points[5]));
+        assert!(winds_at(points[9]).iter().all(|c| c.is_finite()));
     }
 }

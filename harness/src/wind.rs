@@ -310,6 +310,13 @@ impl WindGrid {
         );
         lerp(lerp(x00, x10, t[1]), lerp(x01, x11, t[1]), t[2])
     }
+
+    /// [`WindGrid::velocity_at`] at each point (`x[i]`, `y[i]`, `z[i]`), into `out[i]`.
+    pub fn velocities(&self, x: &[f64], y: &[f64], z: &[f64], out: &mut [[f64; 3]]) {
+        for (((o, &x), &y), &z) in out.iter_mut().zip(x).zip(y).zip(z) {
+            *o = self.velocity_at([x, y, z]);
+        }
+    }
 }
 
 impl WindStepper {
