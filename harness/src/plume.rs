@@ -263,11 +263,7 @@ fn local_wind(wind: &WindGrid, wake: Option<&Wake>, p: [f64; 3]) -> [f64; 3] {
     let base = wind.velocity_at(p);
     match wake {
         None => base,
-        Some(w) if w.inside_cylinder(p) => [0.0; 3],
-        Some(w) => {
-            let d = w.perturbation(p);
-            [base[0] + d[0], base[1] + d[1], base[2] + d[2]]
-        }
+        Some(w) => w.local_wind(base, p),
     }
 }
 

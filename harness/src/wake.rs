@@ -289,9 +289,14 @@ impl Wake {
         self.perturbations([p[0]], [p[1]], [p[2]])[0]
     }
 
-    /// The local wind at each point (`x[i]`, `y[i]`, `z[i]`) from the mean + meander wind there,
-    /// `winds[i]`: zero inside the cylinder, else `winds[i]` plus [`Wake::perturbation`], bit for
-    /// bit. The points go through the vortex street four at a time.
+    /// The local wind at `p` from the mean + meander wind there, `base`: zero inside the
+    /// cylinder, else `base` plus [`Wake::perturbation`].
+    pub fn local_wind(&self, base: [f64; 3], p: [f64; 3]) -> [f64; 3] {
+        self.with_perturbation(base, p, self.perturbation(p))
+    }
+
+    /// [`Wake::local_wind`] at each point (`x[i]`, `y[i]`, `z[i]`), from and into `winds[i]`, bit
+    /// for bit. The points go through the vortex street four at a time.
     ///
     /// # Panics
     /// If the four slices differ in length.
@@ -305,12 +310,18 @@ impl Wake {
             let (px, py, pz) = (lane(x), lane(y), lane(z));
             let d = self.perturbations(px, py, pz);
             for (l, w) in block.iter_mut().enumerate() {
-                *w = if self.inside_cylinder([px[l], py[l], pz[l]]) {
-                    [0.0; 3]
-                } else {
-                    [w[0] + d[l][0], w[1] + d[l][1], w[2] + d[l][2]]
-                };
+                *w = self.with_perturbation(*w, [px[l], py[l], pz[l]], d[l]);
             }
+        }
+    }
+
+    /// The local wind at `p` from `base` and the perturbation `d` there.
+    #[inline]
+    fn with_perturbation(&self, base: [f64; 3], p: [f64; 3], d: [f64; 3]) -> [f64; 3] {
+        if self.inside_cylinder(p) {
+            [0.0; 3]
+        } else {
+            [base[0] + d[0], base[1] + d[1], base[2] + d[2]]
         }
     }
 
