@@ -4,7 +4,8 @@
 # the golden trace tests/golden/trace.bin) through the C ABI in float and in Q16.16 and checks
 # every tick against tests/golden/expected_{f32,fix}.bin. Prints `scalar=… ticks=N
 # mismatches=0` per scalar; exits non-zero at the first mismatch (naming the tick) or on any
-# build error.
+# build error. The example is also compiled with -fshort-enums, which must not change the
+# header's layout.
 #
 #   bash scripts/c_example.sh [TRACE]
 set -euo pipefail
@@ -32,5 +33,8 @@ mkdir -p "$out_dir"
 # shellcheck disable=SC2086 # $native is a list of linker flags
 "$cc" -Wall -Wextra -Werror -std=c11 -O2 -I "$root/navigator-ffi/include" \
     "$root/examples/c/golden.c" "$lib" $native -o "$out_dir/golden" || die "compiling examples/c/golden.c"
+# The header's layout does not depend on the compiler's enum size (golden.c's static asserts).
+"$cc" -Wall -Wextra -Werror -std=c11 -fshort-enums -fsyntax-only -I "$root/navigator-ffi/include" \
+    "$root/examples/c/golden.c" || die "compiling examples/c/golden.c with -fshort-enums"
 
 "$out_dir/golden" "$trace" "$root/tests/golden/expected_f32.bin" "$root/tests/golden/expected_fix.bin"

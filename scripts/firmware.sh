@@ -7,7 +7,9 @@
 # C entry point (the pilot's one `mothnav_pilot_*_tick` call a tick) over the Rust path, bar
 # ≤ 1.10, checked like issue 7's bars on M0 Q16.16, RV32 f32 and RV32 Q16.16, where it is met,
 # and only reported on M4F f32; `ratio_separate` is the same for the three separate calls
-# (navigator, follower, detector), reported. Then checks that every build links with
+# (navigator, follower, detector), reported. On Cortex-M every figure is also counted exactly
+# from QEMU's trace of each executed instruction (`scripts/instruction_trace.py`, an `exact
+# target=…` line) and must agree with SysTick's within 0.2 instructions a tick. Then checks that every build links with
 # `panic-never` and prints the flash/RAM of each image (`llvm-size`, or GNU `size`). Fails on any
 # missing tool, build error, golden mismatch or panic path. The bars (issue 7: ≤ 400
 # instructions per tick on M4F f32, ≤ 1500 on M0 fixed, ≤ 16 KiB flash per image) are checked
@@ -49,6 +51,7 @@ if ((${#need_apt[@]})); then
 fi
 command -v qemu-system-arm >/dev/null || die "qemu-system-arm not found after install"
 command -v qemu-system-riscv32 >/dev/null || die "qemu-system-riscv32 not found after install"
+command -v python3 >/dev/null || die "python3 not found: scripts/instruction_trace.py checks the Cortex-M counts"
 
 targets=(thumbv7em-none-eabihf thumbv6m-none-eabi riscv32imc-unknown-none-elf)
 installed=$(rustup target list --installed)
@@ -90,6 +93,31 @@ for v in "${variants[@]}"; do
     fi
     line=$(grep '^target=' <<<"$out") || { say "$t: no result line:"; echo "$out" >&2; status=1; continue; }
     echo "$line"
+    if [[ $t == thumb* ]]; then
+        # SysTick's figures checked against QEMU's trace of every executed instruction
+        # (scripts/instruction_trace.py), replay by replay in the order the image runs them:
+        # with c-abi the opaque Rust API, the three calls, the pilot. RISC-V's `minstret` counts
+        # retired instructions itself.
+        runner=$(awk -v t="[target.$t]" '$0 == t { f = 1; next } f && /^runner/ {
+            sub(/^runner *= *"/, ""); sub(/"$/, ""); print; exit }' "$fw/.cargo/config.toml")
+        steps=$(sed -n 's/.* steps=\([0-9]*\).*/\1/p' <<<"$line")
+        # shellcheck disable=SC2086 # the runner is a command line
+        exact=$(python3 "$root/scripts/instruction_trace.py" --ticks "$steps" -- $runner "$elf") \
+            || die "$t ($feats): exact instruction count from QEMU's trace"
+        field() { sed -n "s/.* $1=\([0-9.]*\).*/\1/p" <<<"$line"; }
+        if [[ $feats == *c-abi* ]]; then
+            systick=("$(field rust_opaque_per_step)" "$(field c_separate_per_step)" "$(field instructions_per_step)")
+        else
+            systick=("$(field instructions_per_step)")
+        fi
+        mapfile -t traced < <(sed -n 's/.*instructions_per_step=\([0-9.]*\).*/\1/p' <<<"$exact")
+        ((${#traced[@]} == ${#systick[@]})) || die "$t ($feats): ${#traced[@]} replays traced, ${#systick[@]} printed"
+        for k in "${!systick[@]}"; do
+            awk -v a="${systick[k]}" -v b="${traced[k]}" 'BEGIN { d = a - b; exit !(d <= 0.2 && d >= -0.2) }' \
+                || die "$t ($feats): replay $k: SysTick ${systick[k]} instructions per step, the trace ${traced[k]}"
+        done
+        echo "exact target=$t${feats:+ ($feats)} traced=${traced[*]} systick=${systick[*]}"
+    fi
     # Bars (DESIGN/issue 7): ≤ 400 instructions per tick on M4F f32, ≤ 1500 on M0 fixed.
     ips=$(sed -n 's/.*instructions_per_step=\([0-9.]*\).*/\1/p' <<<"$line")
     case $t in

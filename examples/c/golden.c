@@ -27,6 +27,15 @@
 
 enum { HEADER_LEN = 8, SENSE_LEN = 4, EXPECTED_LEN = 4, OUTCOME_LEN = 13 };
 
+/* The header's status and phase types are 32-bit integers whatever size this compiler gives an
+ * enum, so the structs the library writes have one layout for every C compiler and flag
+ * (scripts/c_example.sh also compiles this file with -fshort-enums, where a plain C enum is
+ * one byte, the size Rust's Arm bare-metal targets give a C enum). */
+_Static_assert(sizeof(MothnavStatus) == 4 && sizeof(MothnavPhase) == 4 && sizeof(MothnavEePhase) == 4,
+               "mothnav.h: status and phase types are 32-bit");
+_Static_assert(sizeof(MothnavPilotTickF32) == 32 && sizeof(MothnavPilotTickQ16) == 32,
+               "mothnav.h: one tick's output is 32 bytes");
+
 static const float DT = 1.0f / 75.0f; /* s: the tunnel's 75 Hz tracking rate */
 static const float A_MAX = 2.0f;      /* m/s^2 */
 static const uint64_t SEED = 7;

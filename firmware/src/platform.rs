@@ -1,10 +1,12 @@
 //! What differs between the targets: entry point, instruction counter, console and exit.
 //!
-//! Instructions are counted under QEMU's `-icount shift=0`, where every instruction advances
-//! the virtual clock by exactly 1 ns. Cortex-M: SysTick on the core clock (QEMU models the
-//! MPS2 AN386 at 25 MHz and the micro:bit's nRF51 at 16 MHz), so one SysTick count is 40 or
-//! 62.5 instructions; summed over hundreds of ticks the rounding of each reading averages out.
-//! RISC-V: `minstret` counts retired instructions exactly.
+//! Instructions are counted under QEMU's `-icount`, where every instruction advances the virtual
+//! clock by exactly 2^shift ns. Cortex-M: SysTick on the core clock (QEMU models the MPS2 AN386
+//! at 25 MHz and the micro:bit's nRF51 at 16 MHz, 40 and 62.5 ns a count) under `shift=8`, 256 ns
+//! an instruction, so a count is 0.156 or 0.244 instructions and a reading is exact to a fraction
+//! of one (at `shift=0` a count was 40 or 62.5 instructions, and the figures moved by one or two
+//! a tick whenever code moved; `scripts/instruction_trace.py` checks them against QEMU's trace of
+//! every executed instruction). RISC-V: `minstret` counts retired instructions exactly.
 
 #[cfg(feature = "fixed")]
 macro_rules! scalar_suffix {
@@ -39,12 +41,14 @@ mod imp {
     use cortex_m::peripheral::syst::SystClkSource;
     use cortex_m_semihosting::{debug, hio};
 
-    /// Instructions per SysTick count, times two: 1 GHz (icount) over the core clock as QEMU
-    /// models it, 25 MHz (AN386) or 16 MHz (nRF51).
+    /// Nanoseconds per SysTick count, times two: the core clock as QEMU models it, 25 MHz
+    /// (AN386) or 16 MHz (nRF51).
     #[cfg(not(mothnav_m0))]
-    const TWICE_INSNS_PER_COUNT: u64 = 80;
+    const TWICE_NS_PER_COUNT: u64 = 80;
     #[cfg(mothnav_m0)]
-    const TWICE_INSNS_PER_COUNT: u64 = 125;
+    const TWICE_NS_PER_COUNT: u64 = 125;
+    /// Nanoseconds per instruction, times two: `-icount shift=8` in `.cargo/config.toml`.
+    const TWICE_NS_PER_INSN: u64 = 2 << 8;
 
     #[cortex_m_rt::entry]
     fn reset() -> ! {
@@ -85,7 +89,7 @@ mod imp {
         /// Instructions in the marked intervals (1 instruction = 1 ns of virtual time), and
         /// the counter emptied for the next run.
         pub fn take(&mut self) -> u64 {
-            core::mem::take(&mut self.counts) * TWICE_INSNS_PER_COUNT / 2
+            core::mem::take(&mut self.counts) * TWICE_NS_PER_COUNT / TWICE_NS_PER_INSN
         }
     }
 

@@ -110,7 +110,12 @@
 
 // The outcome of a call. Anything but `MOTHNAV_STATUS_OK` means nothing was written to the
 // out-pointers (an `init` also sets its handle out-pointer to `NULL`, if given one).
-typedef enum MothnavStatus {
+// A 32-bit integer in C, whatever size the C compiler gives an enum (`-fshort-enums`).
+enum MothnavStatus
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
   // Success.
   MOTHNAV_STATUS_OK = 0,
   // A required pointer argument is `NULL`.
@@ -123,25 +128,56 @@ typedef enum MothnavStatus {
   // A configuration value is out of range or a mode/preset number is unknown; the optional
   // [`MothnavConfigError`] names the parameter.
   MOTHNAV_STATUS_INVALID_CONFIG = 4,
-} MothnavStatus;
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum MothnavStatus MothnavStatus;
+#else
+typedef uint32_t MothnavStatus;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
 
 // The online detector's label.
-typedef enum MothnavEePhase {
+// A 32-bit integer in C, whatever size the C compiler gives an enum (`-fshort-enums`).
+enum MothnavEePhase
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
   // Casting, hovering or waiting: low upwind alignment.
   MOTHNAV_EE_PHASE_EXPLORE = 0,
   // Surging up the wind.
   MOTHNAV_EE_PHASE_EXPLOIT = 1,
-} MothnavEePhase;
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum MothnavEePhase MothnavEePhase;
+#else
+typedef uint32_t MothnavEePhase;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
 
 // The navigator's behavioural phase.
-typedef enum MothnavPhase {
+// A 32-bit integer in C, whatever size the C compiler gives an enum (`-fshort-enums`).
+enum MothnavPhase
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
   // No odor detected yet.
   MOTHNAV_PHASE_WAIT = 0,
   // Surging: odor now or within the hold time.
   MOTHNAV_PHASE_EXPLOIT = 1,
   // Casting to reacquire the plume.
   MOTHNAV_PHASE_EXPLORE = 2,
-} MothnavPhase;
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum MothnavPhase MothnavPhase;
+#else
+typedef uint32_t MothnavPhase;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
 
 // A `float` detector in caller storage (opaque; a handle from `mothnav_detector_f32_init`).
 typedef struct MothnavDetectorF32 MothnavDetectorF32;
@@ -283,7 +319,7 @@ typedef struct MothnavCommandF32 {
   // Desired ground velocity, m/s; always finite, its norm at most the configured speed.
   struct MothnavVec3F32 velocity;
   // The phase that produced this command.
-  enum MothnavPhase phase;
+  MothnavPhase phase;
 } MothnavCommandF32;
 
 // One tick of sensor input, Q16.16.
@@ -300,7 +336,7 @@ typedef struct MothnavCommandQ16 {
   // Desired ground velocity, m/s in Q16.16; its norm at most the configured speed.
   struct MothnavVec3Q16 velocity;
   // The phase that produced this command.
-  enum MothnavPhase phase;
+  MothnavPhase phase;
 } MothnavCommandQ16;
 
 // One tick of a pilot's output, `float`.
@@ -310,7 +346,7 @@ typedef struct MothnavPilotTickF32 {
   // The velocity flown: the follower's step toward the command, m/s.
   struct MothnavVec3F32 velocity;
   // The detector's label of the velocity flown.
-  enum MothnavEePhase label;
+  MothnavEePhase label;
 } MothnavPilotTickF32;
 
 // One tick of a pilot's output, Q16.16.
@@ -320,7 +356,7 @@ typedef struct MothnavPilotTickQ16 {
   // The velocity flown: the follower's step toward the command, m/s in Q16.16.
   struct MothnavVec3Q16 velocity;
   // The detector's label of the velocity flown.
-  enum MothnavEePhase label;
+  MothnavEePhase label;
 } MothnavPilotTickQ16;
 
 #ifdef __cplusplus
@@ -333,17 +369,17 @@ extern "C" {
 //
 // # Safety
 // `out` must be null or valid for writes of a `MothnavNavigatorConfig`.
-enum MothnavStatus mothnav_navigator_config_preset(uint32_t preset,
-                                                   float dt,
-                                                   uint64_t seed,
-                                                   struct MothnavNavigatorConfig *out);
+MothnavStatus mothnav_navigator_config_preset(uint32_t preset,
+                                              float dt,
+                                              uint64_t seed,
+                                              struct MothnavNavigatorConfig *out);
 
 // Fills `*out` with the detector's defaults (τ = 0.05 s, Exploit above an upwind alignment of
 // 0.7, Explore below 0.5, 0.03 m/s, 0.1 s dwell, upwind = −x).
 //
 // # Safety
 // `out` must be null or valid for writes of a `MothnavDetectorConfig`.
-enum MothnavStatus mothnav_detector_config_default(struct MothnavDetectorConfig *out);
+MothnavStatus mothnav_detector_config_default(struct MothnavDetectorConfig *out);
 
 // Validates `*config` and places a `float` detector (starting in Explore) for samples `dt`
 // seconds apart into `storage` (`MOTHNAV_DETECTOR_F32_SIZE` bytes, aligned to
@@ -352,23 +388,23 @@ enum MothnavStatus mothnav_detector_config_default(struct MothnavDetectorConfig 
 // # Safety
 // `storage` must be null or valid for writes of `size` bytes and used only through the handle
 // afterwards; `config` null or readable; `error` and `out` null or writable.
-enum MothnavStatus mothnav_detector_f32_init(void *storage,
-                                             size_t size,
-                                             const struct MothnavDetectorConfig *config,
-                                             float dt,
-                                             struct MothnavConfigError *error,
-                                             struct MothnavDetectorF32 **out);
+MothnavStatus mothnav_detector_f32_init(void *storage,
+                                        size_t size,
+                                        const struct MothnavDetectorConfig *config,
+                                        float dt,
+                                        struct MothnavConfigError *error,
+                                        struct MothnavDetectorF32 **out);
 
 // As `mothnav_detector_f32_init`, for a Q16.16 detector (`MOTHNAV_DETECTOR_Q16_*`).
 //
 // # Safety
 // As `mothnav_detector_f32_init`.
-enum MothnavStatus mothnav_detector_q16_init(void *storage,
-                                             size_t size,
-                                             const struct MothnavDetectorConfig *config,
-                                             float dt,
-                                             struct MothnavConfigError *error,
-                                             struct MothnavDetectorQ16 **out);
+MothnavStatus mothnav_detector_q16_init(void *storage,
+                                        size_t size,
+                                        const struct MothnavDetectorConfig *config,
+                                        float dt,
+                                        struct MothnavConfigError *error,
+                                        struct MothnavDetectorQ16 **out);
 
 // Feeds one velocity sample (m/s) and writes its label to `*out`. A non-finite sample is
 // skipped (the label stays).
@@ -376,32 +412,32 @@ enum MothnavStatus mothnav_detector_q16_init(void *storage,
 // # Safety
 // `detector` must be null or a handle from `mothnav_detector_f32_init` whose storage is still
 // valid, not used concurrently; `out` null or writable.
-enum MothnavStatus mothnav_detector_f32_push(struct MothnavDetectorF32 *detector,
-                                             struct MothnavVec3F32 velocity,
-                                             enum MothnavEePhase *out);
+MothnavStatus mothnav_detector_f32_push(struct MothnavDetectorF32 *detector,
+                                        struct MothnavVec3F32 velocity,
+                                        MothnavEePhase *out);
 
 // Feeds one Q16.16 velocity sample (see `mothnav_detector_f32_push`).
 //
 // # Safety
 // As `mothnav_detector_f32_push`, with a handle from `mothnav_detector_q16_init`.
-enum MothnavStatus mothnav_detector_q16_push(struct MothnavDetectorQ16 *detector,
-                                             struct MothnavVec3Q16 velocity,
-                                             enum MothnavEePhase *out);
+MothnavStatus mothnav_detector_q16_push(struct MothnavDetectorQ16 *detector,
+                                        struct MothnavVec3Q16 velocity,
+                                        MothnavEePhase *out);
 
 // The current label.
 //
 // # Safety
 // `detector` must be null or a handle from `mothnav_detector_f32_init` whose storage is still
 // valid; `out` null or writable.
-enum MothnavStatus mothnav_detector_f32_phase(const struct MothnavDetectorF32 *detector,
-                                              enum MothnavEePhase *out);
+MothnavStatus mothnav_detector_f32_phase(const struct MothnavDetectorF32 *detector,
+                                         MothnavEePhase *out);
 
 // The current label of a Q16.16 detector.
 //
 // # Safety
 // As `mothnav_detector_f32_phase`, with a handle from `mothnav_detector_q16_init`.
-enum MothnavStatus mothnav_detector_q16_phase(const struct MothnavDetectorQ16 *detector,
-                                              enum MothnavEePhase *out);
+MothnavStatus mothnav_detector_q16_phase(const struct MothnavDetectorQ16 *detector,
+                                         MothnavEePhase *out);
 
 // Places a `float` follower at rest into `storage` (`MOTHNAV_FOLLOWER_F32_SIZE` bytes,
 // aligned to `MOTHNAV_FOLLOWER_F32_ALIGN`), with acceleration bound `a_max` (m/s², `> 0`,
@@ -410,23 +446,23 @@ enum MothnavStatus mothnav_detector_q16_phase(const struct MothnavDetectorQ16 *d
 // # Safety
 // `storage` must be null or valid for writes of `size` bytes and used only through the handle
 // afterwards; `error` and `out` null or writable.
-enum MothnavStatus mothnav_follower_f32_init(void *storage,
-                                             size_t size,
-                                             float a_max,
-                                             float dt,
-                                             struct MothnavConfigError *error,
-                                             struct MothnavFollowerF32 **out);
+MothnavStatus mothnav_follower_f32_init(void *storage,
+                                        size_t size,
+                                        float a_max,
+                                        float dt,
+                                        struct MothnavConfigError *error,
+                                        struct MothnavFollowerF32 **out);
 
 // As `mothnav_follower_f32_init`, for a Q16.16 follower (`MOTHNAV_FOLLOWER_Q16_*`).
 //
 // # Safety
 // As `mothnav_follower_f32_init`.
-enum MothnavStatus mothnav_follower_q16_init(void *storage,
-                                             size_t size,
-                                             float a_max,
-                                             float dt,
-                                             struct MothnavConfigError *error,
-                                             struct MothnavFollowerQ16 **out);
+MothnavStatus mothnav_follower_q16_init(void *storage,
+                                        size_t size,
+                                        float a_max,
+                                        float dt,
+                                        struct MothnavConfigError *error,
+                                        struct MothnavFollowerQ16 **out);
 
 // Steps toward `desired` (m/s) and writes the new actual velocity to `*out`. A non-finite
 // `desired` is ignored (the velocity is kept).
@@ -434,32 +470,32 @@ enum MothnavStatus mothnav_follower_q16_init(void *storage,
 // # Safety
 // `follower` must be null or a handle from `mothnav_follower_f32_init` whose storage is still
 // valid, not used concurrently; `out` null or writable.
-enum MothnavStatus mothnav_follower_f32_step(struct MothnavFollowerF32 *follower,
-                                             struct MothnavVec3F32 desired,
-                                             struct MothnavVec3F32 *out);
+MothnavStatus mothnav_follower_f32_step(struct MothnavFollowerF32 *follower,
+                                        struct MothnavVec3F32 desired,
+                                        struct MothnavVec3F32 *out);
 
 // One step of a Q16.16 follower (see `mothnav_follower_f32_step`).
 //
 // # Safety
 // As `mothnav_follower_f32_step`, with a handle from `mothnav_follower_q16_init`.
-enum MothnavStatus mothnav_follower_q16_step(struct MothnavFollowerQ16 *follower,
-                                             struct MothnavVec3Q16 desired,
-                                             struct MothnavVec3Q16 *out);
+MothnavStatus mothnav_follower_q16_step(struct MothnavFollowerQ16 *follower,
+                                        struct MothnavVec3Q16 desired,
+                                        struct MothnavVec3Q16 *out);
 
 // The current actual velocity, m/s.
 //
 // # Safety
 // `follower` must be null or a handle from `mothnav_follower_f32_init` whose storage is still
 // valid; `out` null or writable.
-enum MothnavStatus mothnav_follower_f32_velocity(const struct MothnavFollowerF32 *follower,
-                                                 struct MothnavVec3F32 *out);
+MothnavStatus mothnav_follower_f32_velocity(const struct MothnavFollowerF32 *follower,
+                                            struct MothnavVec3F32 *out);
 
 // The current actual velocity of a Q16.16 follower, m/s in Q16.16.
 //
 // # Safety
 // As `mothnav_follower_f32_velocity`, with a handle from `mothnav_follower_q16_init`.
-enum MothnavStatus mothnav_follower_q16_velocity(const struct MothnavFollowerQ16 *follower,
-                                                 struct MothnavVec3Q16 *out);
+MothnavStatus mothnav_follower_q16_velocity(const struct MothnavFollowerQ16 *follower,
+                                            struct MothnavVec3Q16 *out);
 
 // Validates `*config` and places a `float` navigator in the Wait phase into `storage`
 // (`size` bytes, at least `MOTHNAV_NAVIGATOR_F32_SIZE`, aligned to
@@ -469,54 +505,52 @@ enum MothnavStatus mothnav_follower_q16_velocity(const struct MothnavFollowerQ16
 // # Safety
 // `storage` must be null or valid for writes of `size` bytes and used only through the handle
 // afterwards; `config` null or readable; `error` and `out` null or writable.
-enum MothnavStatus mothnav_navigator_f32_init(void *storage,
-                                              size_t size,
-                                              const struct MothnavNavigatorConfig *config,
-                                              struct MothnavConfigError *error,
-                                              struct MothnavNavigatorF32 **out);
+MothnavStatus mothnav_navigator_f32_init(void *storage,
+                                         size_t size,
+                                         const struct MothnavNavigatorConfig *config,
+                                         struct MothnavConfigError *error,
+                                         struct MothnavNavigatorF32 **out);
 
 // As `mothnav_navigator_f32_init`, for a Q16.16 navigator (`MOTHNAV_NAVIGATOR_Q16_*`). The
 // configuration is the same `float` struct: it is validated and converted once.
 //
 // # Safety
 // As `mothnav_navigator_f32_init`.
-enum MothnavStatus mothnav_navigator_q16_init(void *storage,
-                                              size_t size,
-                                              const struct MothnavNavigatorConfig *config,
-                                              struct MothnavConfigError *error,
-                                              struct MothnavNavigatorQ16 **out);
+MothnavStatus mothnav_navigator_q16_init(void *storage,
+                                         size_t size,
+                                         const struct MothnavNavigatorConfig *config,
+                                         struct MothnavConfigError *error,
+                                         struct MothnavNavigatorQ16 **out);
 
 // One control tick: reads `sense`, writes the desired velocity and its phase to `*out`.
 //
 // # Safety
 // `nav` must be null or a handle from `mothnav_navigator_f32_init` whose storage is still
 // valid, not used concurrently; `out` null or writable.
-enum MothnavStatus mothnav_navigator_f32_step(struct MothnavNavigatorF32 *nav,
-                                              struct MothnavSenseF32 sense,
-                                              struct MothnavCommandF32 *out);
+MothnavStatus mothnav_navigator_f32_step(struct MothnavNavigatorF32 *nav,
+                                         struct MothnavSenseF32 sense,
+                                         struct MothnavCommandF32 *out);
 
 // One control tick of a Q16.16 navigator (see `mothnav_navigator_f32_step`).
 //
 // # Safety
 // As `mothnav_navigator_f32_step`, with a handle from `mothnav_navigator_q16_init`.
-enum MothnavStatus mothnav_navigator_q16_step(struct MothnavNavigatorQ16 *nav,
-                                              struct MothnavSenseQ16 sense,
-                                              struct MothnavCommandQ16 *out);
+MothnavStatus mothnav_navigator_q16_step(struct MothnavNavigatorQ16 *nav,
+                                         struct MothnavSenseQ16 sense,
+                                         struct MothnavCommandQ16 *out);
 
 // The phase of the last command (`MOTHNAV_PHASE_WAIT` before the first step).
 //
 // # Safety
 // `nav` must be null or a handle from `mothnav_navigator_f32_init` whose storage is still
 // valid; `out` null or writable.
-enum MothnavStatus mothnav_navigator_f32_phase(const struct MothnavNavigatorF32 *nav,
-                                               enum MothnavPhase *out);
+MothnavStatus mothnav_navigator_f32_phase(const struct MothnavNavigatorF32 *nav, MothnavPhase *out);
 
 // The phase of the last command of a Q16.16 navigator.
 //
 // # Safety
 // As `mothnav_navigator_f32_phase`, with a handle from `mothnav_navigator_q16_init`.
-enum MothnavStatus mothnav_navigator_q16_phase(const struct MothnavNavigatorQ16 *nav,
-                                               enum MothnavPhase *out);
+MothnavStatus mothnav_navigator_q16_phase(const struct MothnavNavigatorQ16 *nav, MothnavPhase *out);
 
 // Validates `*config` (the navigator, whose `dt` is also the follower's and the detector's
 // control period), `a_max` (the follower's acceleration bound, m/s², `> 0`, `INFINITY` for
@@ -530,26 +564,26 @@ enum MothnavStatus mothnav_navigator_q16_phase(const struct MothnavNavigatorQ16 
 // # Safety
 // `storage` must be null or valid for writes of `size` bytes and used only through the handle
 // afterwards; `config` and `detector` null or readable; `error` and `out` null or writable.
-enum MothnavStatus mothnav_pilot_f32_init(void *storage,
-                                          size_t size,
-                                          const struct MothnavNavigatorConfig *config,
-                                          float a_max,
-                                          const struct MothnavDetectorConfig *detector,
-                                          struct MothnavConfigError *error,
-                                          struct MothnavPilotF32 **out);
+MothnavStatus mothnav_pilot_f32_init(void *storage,
+                                     size_t size,
+                                     const struct MothnavNavigatorConfig *config,
+                                     float a_max,
+                                     const struct MothnavDetectorConfig *detector,
+                                     struct MothnavConfigError *error,
+                                     struct MothnavPilotF32 **out);
 
 // As `mothnav_pilot_f32_init`, for a Q16.16 pilot (`MOTHNAV_PILOT_Q16_*`). The configurations
 // are the same `float` structs: validated and converted once.
 //
 // # Safety
 // As `mothnav_pilot_f32_init`.
-enum MothnavStatus mothnav_pilot_q16_init(void *storage,
-                                          size_t size,
-                                          const struct MothnavNavigatorConfig *config,
-                                          float a_max,
-                                          const struct MothnavDetectorConfig *detector,
-                                          struct MothnavConfigError *error,
-                                          struct MothnavPilotQ16 **out);
+MothnavStatus mothnav_pilot_q16_init(void *storage,
+                                     size_t size,
+                                     const struct MothnavNavigatorConfig *config,
+                                     float a_max,
+                                     const struct MothnavDetectorConfig *detector,
+                                     struct MothnavConfigError *error,
+                                     struct MothnavPilotQ16 **out);
 
 // One control tick: reads the odor sensor (`odor`, already thresholded) and the sensed wind
 // (m/s), steps the navigator, the follower toward its command and the detector on the
@@ -562,34 +596,32 @@ enum MothnavStatus mothnav_pilot_q16_init(void *storage,
 // # Safety
 // `pilot` must be null or a handle from `mothnav_pilot_f32_init` whose storage is still valid,
 // not used concurrently; `out` null or writable.
-enum MothnavStatus mothnav_pilot_f32_tick(struct MothnavPilotF32 *pilot,
-                                          bool odor,
-                                          struct MothnavVec3F32 wind,
-                                          struct MothnavPilotTickF32 *out);
+MothnavStatus mothnav_pilot_f32_tick(struct MothnavPilotF32 *pilot,
+                                     bool odor,
+                                     struct MothnavVec3F32 wind,
+                                     struct MothnavPilotTickF32 *out);
 
 // One control tick of a Q16.16 pilot (see `mothnav_pilot_f32_tick`).
 //
 // # Safety
 // As `mothnav_pilot_f32_tick`, with a handle from `mothnav_pilot_q16_init`.
-enum MothnavStatus mothnav_pilot_q16_tick(struct MothnavPilotQ16 *pilot,
-                                          bool odor,
-                                          struct MothnavVec3Q16 wind,
-                                          struct MothnavPilotTickQ16 *out);
+MothnavStatus mothnav_pilot_q16_tick(struct MothnavPilotQ16 *pilot,
+                                     bool odor,
+                                     struct MothnavVec3Q16 wind,
+                                     struct MothnavPilotTickQ16 *out);
 
 // The navigator phase of the last tick (`MOTHNAV_PHASE_WAIT` before the first).
 //
 // # Safety
 // `pilot` must be null or a handle from `mothnav_pilot_f32_init` whose storage is still valid;
 // `out` null or writable.
-enum MothnavStatus mothnav_pilot_f32_phase(const struct MothnavPilotF32 *pilot,
-                                           enum MothnavPhase *out);
+MothnavStatus mothnav_pilot_f32_phase(const struct MothnavPilotF32 *pilot, MothnavPhase *out);
 
 // The navigator phase of the last tick of a Q16.16 pilot.
 //
 // # Safety
 // As `mothnav_pilot_f32_phase`, with a handle from `mothnav_pilot_q16_init`.
-enum MothnavStatus mothnav_pilot_q16_phase(const struct MothnavPilotQ16 *pilot,
-                                           enum MothnavPhase *out);
+MothnavStatus mothnav_pilot_q16_phase(const struct MothnavPilotQ16 *pilot, MothnavPhase *out);
 
 #ifdef __cplusplus
 }  // extern "C"

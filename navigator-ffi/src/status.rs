@@ -5,7 +5,8 @@ use mothnav_navigator::{ConfigError, DetectorConfigError};
 
 /// The outcome of a call. Anything but `MOTHNAV_STATUS_OK` means nothing was written to the
 /// out-pointers (an `init` also sets its handle out-pointer to `NULL`, if given one).
-#[repr(C)]
+/// A 32-bit integer in C, whatever size the C compiler gives an enum (`-fshort-enums`).
+#[repr(u32)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MothnavStatus {
     /// Success.

@@ -68,7 +68,8 @@ impl From<Vec3<Fix>> for MothnavVec3Q16 {
 }
 
 /// The navigator's behavioural phase.
-#[repr(C)]
+/// A 32-bit integer in C, whatever size the C compiler gives an enum (`-fshort-enums`).
+#[repr(u32)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MothnavPhase {
     /// No odor detected yet.
@@ -102,7 +103,8 @@ impl From<MothnavPhase> for Phase {
 }
 
 /// The online detector's label.
-#[repr(C)]
+/// A 32-bit integer in C, whatever size the C compiler gives an enum (`-fshort-enums`).
+#[repr(u32)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MothnavEePhase {
     /// Casting, hovering or waiting: low upwind alignment.
