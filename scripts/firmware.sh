@@ -9,11 +9,12 @@
 # and only reported on M4F f32; `ratio_separate` is the same for the three separate calls
 # (navigator, follower, detector), reported. On Cortex-M every figure is also counted exactly
 # from QEMU's trace of each executed instruction (`scripts/instruction_trace.py`, an `exact
-# target=…` line) and must agree with SysTick's within 0.2 instructions a tick. Then checks that every build links with
-# `panic-never` and prints the flash/RAM of each image (`llvm-size`, or GNU `size`). Fails on any
-# missing tool, build error, golden mismatch or panic path. The bars (issue 7: ≤ 400
-# instructions per tick on M4F f32, ≤ 1500 on M0 fixed, ≤ 16 KiB flash per image) are checked
-# and a miss is printed as `BAR MISSED`; it fails the script only with FIRMWARE_ENFORCE_BARS=1.
+# target=…` line) and must agree with SysTick's within 0.2 instructions a tick. Then checks
+# that every build links with `panic-never` and prints the flash/RAM of each image (`llvm-size`,
+# or GNU `size`). Fails on any missing tool, build error, golden mismatch or panic path. The
+# bars (issue 7: ≤ 400 instructions per tick on M4F f32, ≤ 1500 on M0 fixed, ≤ 16 KiB flash per
+# image) are checked and a miss is printed as `BAR MISSED`; it fails the script only with
+# FIRMWARE_ENFORCE_BARS=1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD

@@ -86,7 +86,7 @@ mod imp {
             let now = SYST::get_current();
             self.counts += u64::from(mark.wrapping_sub(now) & 0x00FF_FFFF);
         }
-        /// Instructions in the marked intervals (1 instruction = 1 ns of virtual time), and
+        /// Instructions in the marked intervals (1 instruction = 256 ns of virtual time), and
         /// the counter emptied for the next run.
         pub fn take(&mut self) -> u64 {
             core::mem::take(&mut self.counts) * TWICE_NS_PER_COUNT / TWICE_NS_PER_INSN
