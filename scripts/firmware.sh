@@ -23,6 +23,8 @@ export CARGO_TARGET_DIR=${FIRMWARE_TARGET_DIR:-$root/target/firmware}
 
 say() { echo "firmware.sh: $*" >&2; }
 die() { say "FAILED: $*"; exit 1; }
+# The number after ` NAME=` in each line of standard input (the images' and scripts' result lines).
+field() { sed -n "s/.* $1=\([0-9.]*\).*/\1/p"; }
 
 # --- tools -----------------------------------------------------------------------------------
 need_apt=()
@@ -94,6 +96,11 @@ for v in "${variants[@]}"; do
     fi
     line=$(grep '^target=' <<<"$out") || { say "$t: no result line:"; echo "$out" >&2; status=1; continue; }
     echo "$line"
+    ips=$(field instructions_per_step <<<"$line")
+    if [[ $feats == *c-abi* ]]; then
+        opaque=$(field rust_opaque_per_step <<<"$line")
+        separate=$(field c_separate_per_step <<<"$line")
+    fi
     if [[ $t == thumb* ]]; then
         # SysTick's figures checked against QEMU's trace of every executed instruction
         # (scripts/instruction_trace.py), replay by replay in the order the image runs them:
@@ -101,17 +108,16 @@ for v in "${variants[@]}"; do
         # retired instructions itself.
         runner=$(awk -v t="[target.$t]" '$0 == t { f = 1; next } f && /^runner/ {
             sub(/^runner *= *"/, ""); sub(/"$/, ""); print; exit }' "$fw/.cargo/config.toml")
-        steps=$(sed -n 's/.* steps=\([0-9]*\).*/\1/p' <<<"$line")
+        steps=$(field steps <<<"$line")
         # shellcheck disable=SC2086 # the runner is a command line
         exact=$(python3 "$root/scripts/instruction_trace.py" --ticks "$steps" -- $runner "$elf") \
             || die "$t ($feats): exact instruction count from QEMU's trace"
-        field() { sed -n "s/.* $1=\([0-9.]*\).*/\1/p" <<<"$line"; }
         if [[ $feats == *c-abi* ]]; then
-            systick=("$(field rust_opaque_per_step)" "$(field c_separate_per_step)" "$(field instructions_per_step)")
+            systick=("$opaque" "$separate" "$ips")
         else
-            systick=("$(field instructions_per_step)")
+            systick=("$ips")
         fi
-        mapfile -t traced < <(sed -n 's/.*instructions_per_step=\([0-9.]*\).*/\1/p' <<<"$exact")
+        mapfile -t traced < <(field instructions_per_step <<<"$exact")
         ((${#traced[@]} == ${#systick[@]})) || die "$t ($feats): ${#traced[@]} replays traced, ${#systick[@]} printed"
         for k in "${!systick[@]}"; do
             awk -v a="${systick[k]}" -v b="${traced[k]}" 'BEGIN { d = a - b; exit !(d <= 0.2 && d >= -0.2) }' \
@@ -120,7 +126,6 @@ for v in "${variants[@]}"; do
         echo "exact target=$t${feats:+ ($feats)} traced=${traced[*]} systick=${systick[*]}"
     fi
     # Bars (DESIGN/issue 7): ≤ 400 instructions per tick on M4F f32, ≤ 1500 on M0 fixed.
-    ips=$(sed -n 's/.*instructions_per_step=\([0-9.]*\).*/\1/p' <<<"$line")
     case $t in
         thumbv7em-none-eabihf) bar=400 ;; thumbv6m-none-eabi) bar=1500 ;; *) bar="" ;;
     esac
@@ -132,8 +137,6 @@ for v in "${variants[@]}"; do
         # the three separate C calls (`c_separate_per_step`); and the pilot's one call
         # (`instructions_per_step`), on which the bar is checked.
         bar=""
-        opaque=$(sed -n 's/.*rust_opaque_per_step=\([0-9.]*\).*/\1/p' <<<"$line")
-        separate=$(sed -n 's/.*c_separate_per_step=\([0-9.]*\).*/\1/p' <<<"$line")
         ratio=$(awk -v c="$ips" -v r="$opaque" 'BEGIN { printf "%.3f", c / r }')
         ratio_separate=$(awk -v c="$separate" -v r="$opaque" 'BEGIN { printf "%.3f", c / r }')
         ratio_const=$(awk -v c="$ips" -v r="$rust_ips" 'BEGIN { printf "%.3f", c / r }')
@@ -173,7 +176,7 @@ for v in "${variants[@]}"; do
         # M0 Q16.16, RV32 f32). Not for RV32 Q16.16 (added by issue 12; reported, not barred) nor
         # the C-ABI images, which hold the C entry points, their init/validation code and the
         # opaque Rust baseline at once.
-        flash=$(sed -n 's/.* flash=\([0-9]*\).*/\1/p' <<<"$sizes")
+        flash=$(field flash <<<"$sizes")
         if [[ $feats != *c-abi* && ! ($t == riscv32* && $feats == *fixed*) ]] && ((flash > 16384)); then
             say "BAR MISSED: $t: $flash bytes of flash, bar 16384"
             [[ ${FIRMWARE_ENFORCE_BARS:-0} == 1 ]] && status=1
